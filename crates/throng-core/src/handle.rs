@@ -1,0 +1,151 @@
+//! Generational agent handles and the map from handles to column slots.
+
+use std::fmt;
+
+/// A handle to an agent: an index and a generation.
+///
+/// When an agent is removed its index may be given to a later agent, but with a new
+/// generation, so the old handle is refused (never aliased to the newcomer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AgentHandle {
+    index: u32,
+    generation: u32,
+}
+
+impl AgentHandle {
+    /// Builds a handle from its parts, e.g. after a round trip through a file.
+    pub const fn from_raw_parts(index: u32, generation: u32) -> Self {
+        AgentHandle { index, generation }
+    }
+
+    /// The index and the generation.
+    pub const fn into_raw_parts(self) -> (u32, u32) {
+        (self.index, self.generation)
+    }
+
+    /// A handle that no world ever gives out.
+    pub const fn invalid() -> Self {
+        AgentHandle {
+            index: u32::MAX,
+            generation: 0,
+        }
+    }
+}
+
+impl fmt::Display for AgentHandle {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "agent {}v{}", self.index, self.generation)
+    }
+}
+
+/// The handle is stale (its agent was removed) or was never given out by this world.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NoSuchAgent(pub AgentHandle);
+
+impl fmt::Display for NoSuchAgent {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "no such agent: {} (removed, or from another world)",
+            self.0
+        )
+    }
+}
+
+impl std::error::Error for NoSuchAgent {}
+
+const FREE: u32 = u32::MAX;
+
+#[derive(Clone, Copy, Debug)]
+struct Slot {
+    generation: u32,
+    /// Position in the columns, or `FREE`.
+    dense: u32,
+}
+
+/// Maps handles to positions in the agent columns; O(1) insert, remove and lookup.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct HandleMap {
+    slots: Vec<Slot>,
+    free: Vec<u32>,
+}
+
+impl HandleMap {
+    /// Allocates a handle for an agent stored at `dense`.
+    pub fn insert(&mut self, dense: u32) -> AgentHandle {
+        if let Some(index) = self.free.pop() {
+            let slot = &mut self.slots[index as usize];
+            slot.dense = dense;
+            AgentHandle {
+                index,
+                generation: slot.generation,
+            }
+        } else {
+            let index = self.slots.len() as u32;
+            self.slots.push(Slot {
+                generation: 1,
+                dense,
+            });
+            AgentHandle {
+                index,
+                generation: 1,
+            }
+        }
+    }
+
+    /// The column position of a live handle.
+    pub fn get(&self, handle: AgentHandle) -> Result<usize, NoSuchAgent> {
+        match self.slots.get(handle.index as usize) {
+            Some(slot) if slot.dense != FREE && slot.generation == handle.generation => {
+                Ok(slot.dense as usize)
+            }
+            _ => Err(NoSuchAgent(handle)),
+        }
+    }
+
+    /// Frees a live handle's slot and returns its column position.
+    pub fn remove(&mut self, handle: AgentHandle) -> Result<usize, NoSuchAgent> {
+        let dense = self.get(handle)?;
+        let slot = &mut self.slots[handle.index as usize];
+        slot.dense = FREE;
+        // Generation 0 is never handed out, so `invalid()` and wrapped handles stay dead.
+        slot.generation = slot.generation.wrapping_add(1).max(1);
+        self.free.push(handle.index);
+        Ok(dense)
+    }
+
+    /// Records that the agent with slot `index` now lives at `dense`.
+    pub fn relocate(&mut self, index: u32, dense: u32) {
+        self.slots[index as usize].dense = dense;
+    }
+
+    /// The handle of a slot that is live.
+    pub fn handle_of(&self, index: u32) -> AgentHandle {
+        AgentHandle {
+            index,
+            generation: self.slots[index as usize].generation,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn removed_handle_is_refused_and_never_aliased() {
+        let mut map = HandleMap::default();
+        let a = map.insert(0);
+        assert_eq!(map.get(a), Ok(0));
+        assert_eq!(map.remove(a), Ok(0));
+        assert_eq!(map.get(a), Err(NoSuchAgent(a)));
+        let b = map.insert(0);
+        assert_eq!(a.into_raw_parts().0, b.into_raw_parts().0, "slot reused");
+        assert_ne!(a, b);
+        assert!(map.get(a).is_err());
+        assert_eq!(map.get(b), Ok(0));
+        assert!(map.remove(a).is_err());
+        assert!(map.get(AgentHandle::invalid()).is_err());
+    }
+}

@@ -1,0 +1,111 @@
+//! Single-precision vector arithmetic in the exact order of operations of RVO2.
+//!
+//! ORCA trajectories are chaotic: a difference in the last bit of one velocity grows until
+//! two simulations part. These helpers fix the order of every floating-point operation so
+//! that Throng in RVO2-compatible mode reproduces RVO2 bit for bit. In particular a vector is
+//! divided by a scalar as `v * (1 / s)` and normalised as `v * (1 / sqrt(v·v))`, never with a
+//! true division, and nothing is ever fused into a multiply-add.
+
+use glam::Vec2;
+
+/// Tolerance of RVO2's geometric tests (parallel lines, already-covered obstacles).
+pub const RVO_EPSILON: f32 = 0.000_01;
+
+/// Dot product `a.x * b.x + a.y * b.y`.
+#[inline(always)]
+pub fn dot(a: Vec2, b: Vec2) -> f32 {
+    a.x * b.x + a.y * b.y
+}
+
+/// Squared length `v.x * v.x + v.y * v.y`.
+#[inline(always)]
+pub fn abs_sq(v: Vec2) -> f32 {
+    dot(v, v)
+}
+
+/// Length `sqrt(v·v)`.
+#[inline(always)]
+pub fn abs(v: Vec2) -> f32 {
+    abs_sq(v).sqrt()
+}
+
+/// Determinant (2-D cross product) `a.x * b.y - a.y * b.x`.
+#[inline(always)]
+pub fn det(a: Vec2, b: Vec2) -> f32 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Scalar times vector, component by component.
+#[inline(always)]
+pub fn scale(s: f32, v: Vec2) -> Vec2 {
+    Vec2::new(s * v.x, s * v.y)
+}
+
+/// Vector divided by a scalar the way RVO2 does it: `v * (1 / s)`.
+#[inline(always)]
+pub fn div(v: Vec2, s: f32) -> Vec2 {
+    let inv = 1.0 / s;
+    Vec2::new(v.x * inv, v.y * inv)
+}
+
+/// Unit vector in the direction of `v`, as `v * (1 / |v|)`.
+#[inline(always)]
+pub fn normalize(v: Vec2) -> Vec2 {
+    div(v, abs(v))
+}
+
+/// Signed area test: positive when `c` lies to the left of the directed line `a → b`.
+///
+/// Computed as `det(a - c, b - a)`, RVO2's `leftOf`.
+#[inline(always)]
+pub fn left_of(a: Vec2, b: Vec2, c: Vec2) -> f32 {
+    det(a - c, b - a)
+}
+
+/// A directed line: the half-plane of permitted velocities lies to its left.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Line {
+    /// A point on the line (a velocity, m/s).
+    pub point: Vec2,
+    /// The unit direction of the line.
+    pub direction: Vec2,
+}
+
+impl Line {
+    /// How far `v` lies on the forbidden (right) side of the line; negative when permitted.
+    #[inline(always)]
+    pub fn violation(&self, v: Vec2) -> f32 {
+        det(self.direction, self.point - v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn division_is_multiplication_by_reciprocal() {
+        // 1/3 rounded, then multiplied, differs from a true division for some inputs; the
+        // helper must match the reciprocal form exactly.
+        let v = Vec2::new(7.0, 11.0);
+        let s = 3.0f32;
+        let inv = 1.0 / s;
+        assert_eq!(div(v, s), Vec2::new(7.0 * inv, 11.0 * inv));
+    }
+
+    #[test]
+    fn left_of_sign() {
+        let a = Vec2::ZERO;
+        let b = Vec2::X;
+        assert!(left_of(a, b, Vec2::Y) > 0.0);
+        assert!(left_of(a, b, -Vec2::Y) < 0.0);
+        assert_eq!(left_of(a, b, Vec2::new(3.0, 0.0)), 0.0);
+    }
+
+    #[test]
+    fn normalize_gives_unit_length() {
+        let n = normalize(Vec2::new(3.0, 4.0));
+        assert!((abs(n) - 1.0).abs() < 1e-6);
+        assert!((n.x - 0.6).abs() < 1e-6 && (n.y - 0.8).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,570 @@
+//! Static polygonal obstacles: validation, RVO2's vertex preprocessing, and a spatial index.
+//!
+//! An obstacle is a closed polygon given as a vertex list. A *solid* obstacle (a pillar, a
+//! block) lists its vertices counter-clockwise; an enclosing *boundary* (the walls of a room,
+//! agents inside) lists them clockwise, as in RVO2. Agents are repelled from the right-hand
+//! side of every edge, so the wrong winding turns an obstacle inside out; Throng therefore
+//! asks which of the two is meant and refuses a polygon whose winding disagrees, instead of
+//! silently producing bad motion. A two-vertex obstacle is a thin wall, repulsive on both
+//! sides.
+//!
+//! Each polygon is preprocessed once into [`ObstacleVertex`] records (next/prev links, unit
+//! direction of the outgoing edge, convexity) and every edge is put into a parry2d bounding
+//! volume hierarchy for the per-agent obstacle-neighbour query.
+
+use crate::math::{abs_sq, det, dot, left_of, normalize, scale};
+use glam::Vec2;
+use parry2d::bounding_volume::Aabb;
+use parry2d::partitioning::{Bvh, BvhBuildStrategy};
+use std::fmt;
+
+/// Which side of a polygon agents keep to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum ObstacleKind {
+    /// Agents stay outside; vertices counter-clockwise.
+    Solid,
+    /// Agents stay inside; vertices clockwise.
+    Boundary,
+}
+
+impl ObstacleKind {
+    /// The winding this kind requires.
+    pub fn winding(self) -> Winding {
+        match self {
+            ObstacleKind::Solid => Winding::CounterClockwise,
+            ObstacleKind::Boundary => Winding::Clockwise,
+        }
+    }
+}
+
+/// The orientation of a polygon's vertex list.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Winding {
+    /// Positive signed area.
+    CounterClockwise,
+    /// Negative signed area.
+    Clockwise,
+}
+
+impl fmt::Display for Winding {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Winding::CounterClockwise => "counter-clockwise",
+            Winding::Clockwise => "clockwise",
+        })
+    }
+}
+
+/// Why a polygon cannot be an obstacle.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ObstacleError {
+    /// Fewer than two vertices (or fewer than three for a boundary).
+    TooFewVertices {
+        /// Vertices given.
+        got: usize,
+        /// Vertices needed.
+        min: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    NonFiniteVertex {
+        /// Index of the vertex.
+        index: usize,
+    },
+    /// A vertex appears twice.
+    RepeatedVertex {
+        /// First occurrence.
+        first: usize,
+        /// Repetition.
+        second: usize,
+    },
+    /// The polygon has (numerically) zero area.
+    ZeroArea,
+    /// The winding disagrees with the kind of obstacle.
+    WrongWinding {
+        /// The winding the kind requires.
+        expected: Winding,
+        /// The winding of the vertex list.
+        got: Winding,
+    },
+    /// Two edges cross.
+    SelfIntersecting {
+        /// Index of the first vertex of one crossing edge.
+        edge_a: usize,
+        /// Index of the first vertex of the other.
+        edge_b: usize,
+    },
+}
+
+impl fmt::Display for ObstacleError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ObstacleError::TooFewVertices { got, min } => {
+                write!(f, "an obstacle needs at least {min} vertices, got {got}")
+            }
+            ObstacleError::NonFiniteVertex { index } => {
+                write!(f, "vertex {index} is not finite")
+            }
+            ObstacleError::RepeatedVertex { first, second } => {
+                write!(f, "vertex {second} repeats vertex {first}")
+            }
+            ObstacleError::ZeroArea => write!(f, "the polygon has zero area"),
+            ObstacleError::WrongWinding { expected, got } => write!(
+                f,
+                "the vertices run {got}; this obstacle must be {expected} \
+                 (solid obstacles counter-clockwise, enclosing boundaries clockwise)"
+            ),
+            ObstacleError::SelfIntersecting { edge_a, edge_b } => {
+                write!(
+                    f,
+                    "edges {edge_a} and {edge_b} cross (self-intersecting polygon)"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for ObstacleError {}
+
+/// Twice the signed area of a polygon (positive when counter-clockwise).
+pub fn signed_area2(vertices: &[Vec2]) -> f64 {
+    let n = vertices.len();
+    (0..n)
+        .map(|i| {
+            let a = vertices[i].as_dvec2();
+            let b = vertices[(i + 1) % n].as_dvec2();
+            a.x * b.y - a.y * b.x
+        })
+        .sum()
+}
+
+fn segments_cross(a0: Vec2, a1: Vec2, b0: Vec2, b1: Vec2) -> bool {
+    let (a0, a1, b0, b1) = (a0.as_dvec2(), a1.as_dvec2(), b0.as_dvec2(), b1.as_dvec2());
+    let orient = |p: glam::DVec2, q: glam::DVec2, r: glam::DVec2| (q - p).perp_dot(r - p);
+    let d1 = orient(b0, b1, a0);
+    let d2 = orient(b0, b1, a1);
+    let d3 = orient(a0, a1, b0);
+    let d4 = orient(a0, a1, b1);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    // Touching or collinear overlap also makes the polygon non-simple.
+    let on = |p: glam::DVec2, q: glam::DVec2, r: glam::DVec2, d: f64| {
+        d == 0.0
+            && r.x >= p.x.min(q.x)
+            && r.x <= p.x.max(q.x)
+            && r.y >= p.y.min(q.y)
+            && r.y <= p.y.max(q.y)
+    };
+    on(b0, b1, a0, d1) || on(b0, b1, a1, d2) || on(a0, a1, b0, d3) || on(a0, a1, b1, d4)
+}
+
+/// Checks a vertex list for use as an obstacle of the given kind.
+pub fn validate_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(), ObstacleError> {
+    let min = match kind {
+        ObstacleKind::Solid => 2,
+        ObstacleKind::Boundary => 3,
+    };
+    if vertices.len() < min {
+        return Err(ObstacleError::TooFewVertices {
+            got: vertices.len(),
+            min,
+        });
+    }
+    if let Some(index) = vertices.iter().position(|v| !v.is_finite()) {
+        return Err(ObstacleError::NonFiniteVertex { index });
+    }
+    for second in 1..vertices.len() {
+        if let Some(first) = vertices[..second]
+            .iter()
+            .position(|v| *v == vertices[second])
+        {
+            return Err(ObstacleError::RepeatedVertex { first, second });
+        }
+    }
+    if vertices.len() == 2 {
+        return Ok(());
+    }
+    let area2 = signed_area2(vertices);
+    let extent = vertices
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.x.abs() as f64).max(v.y.abs() as f64))
+        .max(1.0);
+    if area2.abs() <= 1e-9 * extent * extent {
+        return Err(ObstacleError::ZeroArea);
+    }
+    let got = if area2 > 0.0 {
+        Winding::CounterClockwise
+    } else {
+        Winding::Clockwise
+    };
+    if got != kind.winding() {
+        return Err(ObstacleError::WrongWinding {
+            expected: kind.winding(),
+            got,
+        });
+    }
+    let n = vertices.len();
+    for a in 0..n {
+        for b in a + 1..n {
+            // Adjacent edges share a vertex by construction; skip them.
+            if b == a + 1 || (a == 0 && b == n - 1) {
+                continue;
+            }
+            if segments_cross(
+                vertices[a],
+                vertices[(a + 1) % n],
+                vertices[b],
+                vertices[(b + 1) % n],
+            ) {
+                return Err(ObstacleError::SelfIntersecting {
+                    edge_a: a,
+                    edge_b: b,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One preprocessed obstacle vertex, and the edge that leaves it towards `next`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleVertex {
+    /// Position, m.
+    pub point: Vec2,
+    /// Unit direction from this vertex to the next.
+    pub unit_dir: Vec2,
+    /// Index of the next vertex of the same polygon.
+    pub next: u32,
+    /// Index of the previous vertex of the same polygon.
+    pub prev: u32,
+    /// Whether the polygon is convex at this vertex (always true for a two-vertex wall).
+    pub is_convex: bool,
+    /// Which obstacle (in insertion order) the vertex belongs to.
+    pub obstacle: u32,
+}
+
+/// All static obstacles of a world, preprocessed and indexed.
+#[derive(Clone, Default)]
+pub struct ObstacleSet {
+    vertices: Vec<ObstacleVertex>,
+    polygons: Vec<(ObstacleKind, std::ops::Range<u32>)>,
+    bvh: Option<Bvh>,
+}
+
+impl fmt::Debug for ObstacleSet {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("ObstacleSet")
+            .field("polygons", &self.polygons.len())
+            .field("vertices", &self.vertices.len())
+            .finish()
+    }
+}
+
+impl ObstacleSet {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Validates and adds a polygon; returns its index among the obstacles.
+    pub fn add(&mut self, vertices: &[Vec2], kind: ObstacleKind) -> Result<usize, ObstacleError> {
+        validate_polygon(vertices, kind)?;
+        let id = self.polygons.len() as u32;
+        let base = self.vertices.len() as u32;
+        let n = vertices.len();
+        for i in 0..n {
+            let prev = if i == 0 { n - 1 } else { i - 1 };
+            let next = if i == n - 1 { 0 } else { i + 1 };
+            let is_convex = n == 2 || left_of(vertices[prev], vertices[i], vertices[next]) >= 0.0;
+            self.vertices.push(ObstacleVertex {
+                point: vertices[i],
+                unit_dir: normalize(vertices[next] - vertices[i]),
+                next: base + next as u32,
+                prev: base + prev as u32,
+                is_convex,
+                obstacle: id,
+            });
+        }
+        self.polygons.push((kind, base..base + n as u32));
+        self.rebuild_index();
+        Ok(id as usize)
+    }
+
+    fn rebuild_index(&mut self) {
+        let leaves: Vec<Aabb> = self
+            .vertices
+            .iter()
+            .map(|v| {
+                let q = self.vertices[v.next as usize].point;
+                Aabb::new(v.point.min(q), v.point.max(q))
+            })
+            .collect();
+        self.bvh = Some(Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves));
+    }
+
+    /// Every preprocessed vertex; vertex `i` starts edge `i`.
+    pub fn vertices(&self) -> &[ObstacleVertex] {
+        &self.vertices
+    }
+
+    /// Number of obstacles (polygons).
+    pub fn len(&self) -> usize {
+        self.polygons.len()
+    }
+
+    /// Whether there are no obstacles.
+    pub fn is_empty(&self) -> bool {
+        self.polygons.is_empty()
+    }
+
+    /// The vertices and kind of obstacle `index`, as given.
+    pub fn polygon(&self, index: usize) -> Option<(ObstacleKind, impl Iterator<Item = Vec2> + '_)> {
+        let (kind, range) = self.polygons.get(index)?.clone();
+        Some((
+            kind,
+            self.vertices[range.start as usize..range.end as usize]
+                .iter()
+                .map(|v| v.point),
+        ))
+    }
+
+    /// Whether `p` is inside a solid obstacle or outside a boundary (in the walls).
+    pub fn contains_point(&self, p: Vec2) -> bool {
+        self.polygons.iter().any(|(kind, range)| {
+            let verts = &self.vertices[range.start as usize..range.end as usize];
+            if verts.len() < 3 {
+                return false;
+            }
+            let inside = point_in_polygon(verts, p);
+            match kind {
+                ObstacleKind::Solid => inside,
+                ObstacleKind::Boundary => !inside,
+            }
+        })
+    }
+
+    /// Distance from `p` to the nearest obstacle edge, m (infinite without obstacles).
+    pub fn distance_to_edges(&self, p: Vec2) -> f32 {
+        self.vertices
+            .iter()
+            .map(|v| segment_distance_sq(p, v.point, self.vertices[v.next as usize].point))
+            .fold(f32::INFINITY, f32::min)
+            .sqrt()
+    }
+
+    /// Collects the obstacle neighbours of an agent at `position` with squared range
+    /// `range_sq`, RVO2's rule: every edge that has the agent strictly on its right and lies
+    /// closer than the range, ordered by (squared distance, vertex index).
+    ///
+    /// `out` is cleared first; entries are `(distance², vertex index)`.
+    pub fn neighbors(&self, position: Vec2, range_sq: f32, out: &mut Vec<(f32, u32)>) {
+        out.clear();
+        let Some(bvh) = &self.bvh else { return };
+        if self.vertices.is_empty() {
+            return;
+        }
+        let range = range_sq.sqrt();
+        let query = Aabb::new(position - Vec2::splat(range), position + Vec2::splat(range));
+        for leaf in bvh.intersect_aabb(&query) {
+            let v1 = &self.vertices[leaf as usize];
+            let p1 = v1.point;
+            let p2 = self.vertices[v1.next as usize].point;
+            let agent_left_of_line = left_of(p1, p2, position);
+            let dist_sq_line = agent_left_of_line * agent_left_of_line / abs_sq(p2 - p1);
+            if !(dist_sq_line < range_sq && agent_left_of_line < 0.0) {
+                continue;
+            }
+            let dist_sq = rvo_segment_distance_sq(position, p1, p2);
+            if dist_sq < range_sq {
+                insert_sorted(out, (dist_sq, leaf));
+            }
+        }
+    }
+}
+
+fn insert_sorted(out: &mut Vec<(f32, u32)>, item: (f32, u32)) {
+    let mut i = out.len();
+    out.push(item);
+    while i > 0 && (item.0 < out[i - 1].0 || (item.0 == out[i - 1].0 && item.1 < out[i - 1].1)) {
+        out[i] = out[i - 1];
+        i -= 1;
+    }
+    out[i] = item;
+}
+
+/// Squared distance from `p` to segment `a–b`, computed exactly as RVO2's obstacle-neighbour
+/// insertion does.
+fn rvo_segment_distance_sq(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    let ab = b - a;
+    let r = dot(p - a, ab) / abs_sq(ab);
+    if r < 0.0 {
+        abs_sq(p - a)
+    } else if r > 1.0 {
+        abs_sq(p - b)
+    } else {
+        abs_sq(p - (a + scale(r, ab)))
+    }
+}
+
+/// Squared distance from `p` to segment `a–b`.
+pub fn segment_distance_sq(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    rvo_segment_distance_sq(p, a, b)
+}
+
+/// Even–odd point-in-polygon test.
+fn point_in_polygon(verts: &[ObstacleVertex], p: Vec2) -> bool {
+    let mut inside = false;
+    let n = verts.len();
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (verts[i].point, verts[j].point);
+        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+/// Whether the straight segment `a–b` crosses no obstacle edge (line of sight).
+pub fn visible(set: &ObstacleSet, a: Vec2, b: Vec2) -> bool {
+    !set.vertices.iter().any(|v| {
+        let q = set.vertices[v.next as usize].point;
+        let d1 = det(q - v.point, a - v.point);
+        let d2 = det(q - v.point, b - v.point);
+        let d3 = det(b - a, v.point - a);
+        let d4 = det(b - a, q - a);
+        d1 * d2 < 0.0 && d3 * d4 < 0.0
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(ccw: bool) -> Vec<Vec2> {
+        let mut v = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(0.0, 1.0),
+        ];
+        if !ccw {
+            v.reverse();
+        }
+        v
+    }
+
+    #[test]
+    fn solid_square_is_accepted_and_convex_everywhere() {
+        let mut set = ObstacleSet::new();
+        set.add(&square(true), ObstacleKind::Solid).unwrap();
+        assert!(set.vertices().iter().all(|v| v.is_convex));
+        assert_eq!(set.vertices()[0].next, 1);
+        assert_eq!(set.vertices()[0].prev, 3);
+        assert_eq!(set.vertices()[0].unit_dir, Vec2::X);
+    }
+
+    #[test]
+    fn wrong_winding_is_refused_with_both_windings_named() {
+        let mut set = ObstacleSet::new();
+        let err = set.add(&square(false), ObstacleKind::Solid).unwrap_err();
+        assert_eq!(
+            err,
+            ObstacleError::WrongWinding {
+                expected: Winding::CounterClockwise,
+                got: Winding::Clockwise
+            }
+        );
+        assert!(err.to_string().contains("clockwise"));
+        assert!(set.add(&square(true), ObstacleKind::Boundary).is_err());
+        assert!(set.add(&square(false), ObstacleKind::Boundary).is_ok());
+    }
+
+    #[test]
+    fn degenerate_polygons_are_refused() {
+        let mut set = ObstacleSet::new();
+        assert!(matches!(
+            set.add(&[Vec2::ZERO], ObstacleKind::Solid),
+            Err(ObstacleError::TooFewVertices { got: 1, .. })
+        ));
+        let repeated = [Vec2::ZERO, Vec2::X, Vec2::X, Vec2::Y];
+        assert!(matches!(
+            set.add(&repeated, ObstacleKind::Solid),
+            Err(ObstacleError::RepeatedVertex {
+                first: 1,
+                second: 2
+            })
+        ));
+        let nan = [Vec2::ZERO, Vec2::new(f32::NAN, 0.0), Vec2::Y];
+        assert!(matches!(
+            set.add(&nan, ObstacleKind::Solid),
+            Err(ObstacleError::NonFiniteVertex { index: 1 })
+        ));
+        let line = [Vec2::ZERO, Vec2::X, Vec2::new(2.0, 0.0)];
+        assert_eq!(
+            set.add(&line, ObstacleKind::Solid),
+            Err(ObstacleError::ZeroArea)
+        );
+        // A bow tie: edges 0 and 2 cross.
+        let bowtie = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(0.0, 2.0),
+            Vec2::new(2.0, 2.0),
+        ];
+        assert!(matches!(
+            validate_polygon(&bowtie, ObstacleKind::Solid),
+            Err(ObstacleError::SelfIntersecting { .. }) | Err(ObstacleError::ZeroArea)
+        ));
+        assert!(set.is_empty());
+    }
+
+    #[test]
+    fn non_convex_vertex_is_flagged() {
+        // An L shape, counter-clockwise; the inner corner (1, 1) is non-convex.
+        let l = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(2.0, 1.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.0, 2.0),
+            Vec2::new(0.0, 2.0),
+        ];
+        let mut set = ObstacleSet::new();
+        set.add(&l, ObstacleKind::Solid).unwrap();
+        let convex: Vec<bool> = set.vertices().iter().map(|v| v.is_convex).collect();
+        assert_eq!(convex, [true, true, true, false, true, true]);
+    }
+
+    #[test]
+    fn neighbours_are_edges_with_the_agent_on_their_right_within_range() {
+        let mut set = ObstacleSet::new();
+        set.add(&square(true), ObstacleKind::Solid).unwrap();
+        let mut out = Vec::new();
+        // Below the square: only the bottom edge (0 → 1) faces the agent.
+        set.neighbors(Vec2::new(0.5, -1.0), 4.0, &mut out);
+        assert_eq!(out.iter().map(|e| e.1).collect::<Vec<_>>(), [0]);
+        assert_eq!(out[0].0, 1.0);
+        // Out of range.
+        set.neighbors(Vec2::new(0.5, -3.0), 4.0, &mut out);
+        assert!(out.is_empty());
+        // Diagonal from the corner (1, 0): both edges meeting there, tie broken by index.
+        set.neighbors(Vec2::new(2.0, -1.0), 9.0, &mut out);
+        assert_eq!(out.iter().map(|e| e.1).collect::<Vec<_>>(), [0, 1]);
+    }
+
+    #[test]
+    fn containment_and_visibility() {
+        let mut set = ObstacleSet::new();
+        set.add(&square(true), ObstacleKind::Solid).unwrap();
+        assert!(set.contains_point(Vec2::new(0.5, 0.5)));
+        assert!(!set.contains_point(Vec2::new(1.5, 0.5)));
+        assert!(!visible(&set, Vec2::new(-1.0, 0.5), Vec2::new(2.0, 0.5)));
+        assert!(visible(&set, Vec2::new(-1.0, 1.5), Vec2::new(2.0, 1.5)));
+    }
+}

@@ -1,0 +1,148 @@
+//! Agent and simulation parameters, with their units and defaults.
+
+use std::fmt;
+
+/// The parameters of one agent. Every field can be set per agent; a world's defaults
+/// (see [`World::set_agent_defaults`](crate::World::set_agent_defaults)) apply to agents
+/// added without their own, as RVO2's `setAgentDefaults`.
+///
+/// The defaults are those of RVO2's Circle example.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct AgentParams {
+    /// Radius of the agent's disc, m. Must be > 0. Default 1.5.
+    pub radius: f32,
+    /// Largest speed the agent may take, m/s. Must be ≥ 0. Default 2.
+    pub max_speed: f32,
+    /// Other agents farther than this (centre to centre) are ignored, m. Must be ≥ 0.
+    /// Default 15.
+    pub neighbor_dist: f32,
+    /// At most this many nearest agents are avoided. Default 10.
+    pub max_neighbors: u32,
+    /// How far ahead collisions with agents are avoided, s. Must be > 0. Default 10.
+    pub time_horizon: f32,
+    /// How far ahead collisions with obstacles are avoided, s. Must be > 0. Default 10.
+    pub time_horizon_obst: f32,
+}
+
+impl Default for AgentParams {
+    fn default() -> Self {
+        AgentParams {
+            radius: 1.5,
+            max_speed: 2.0,
+            neighbor_dist: 15.0,
+            max_neighbors: 10,
+            time_horizon: 10.0,
+            time_horizon_obst: 10.0,
+        }
+    }
+}
+
+/// A parameter outside its permitted range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    /// The field, as named in [`AgentParams`] or [`StepParams`].
+    pub field: &'static str,
+    /// The value given.
+    pub value: f32,
+    /// What the field requires, e.g. `"> 0"`.
+    pub expected: &'static str,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} must be {}, got {}",
+            self.field, self.expected, self.value
+        )
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+fn check(field: &'static str, value: f32, positive: bool) -> Result<(), ParamError> {
+    let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
+    if ok {
+        Ok(())
+    } else {
+        Err(ParamError {
+            field,
+            value,
+            expected: if positive {
+                "finite and > 0"
+            } else {
+                "finite and >= 0"
+            },
+        })
+    }
+}
+
+impl AgentParams {
+    /// Checks every field against its permitted range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check("radius", self.radius, true)?;
+        check("max_speed", self.max_speed, false)?;
+        check("neighbor_dist", self.neighbor_dist, false)?;
+        check("time_horizon", self.time_horizon, true)?;
+        check("time_horizon_obst", self.time_horizon_obst, true)?;
+        Ok(())
+    }
+}
+
+/// Parameters of the step itself.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct StepParams {
+    /// Simulated time per step, s. Must be > 0. Default 0.25 (RVO2's examples).
+    pub time_step: f32,
+    /// Worlds with fewer agents than this are stepped on the calling thread only, since
+    /// spreading a tiny step over threads costs more than it saves. Results are identical
+    /// either way. Default 1024.
+    pub serial_below: usize,
+}
+
+impl Default for StepParams {
+    fn default() -> Self {
+        StepParams {
+            time_step: 0.25,
+            serial_below: 1024,
+        }
+    }
+}
+
+impl StepParams {
+    /// Checks every field against its permitted range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check("time_step", self.time_step, true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_bad_values_name_the_field() {
+        assert!(AgentParams::default().validate().is_ok());
+        let bad = AgentParams {
+            radius: -1.0,
+            ..AgentParams::default()
+        };
+        let err = bad.validate().unwrap_err();
+        assert_eq!(err.field, "radius");
+        assert_eq!(err.to_string(), "radius must be finite and > 0, got -1");
+        let bad = AgentParams {
+            time_horizon: f32::NAN,
+            ..AgentParams::default()
+        };
+        assert_eq!(bad.validate().unwrap_err().field, "time_horizon");
+        let zero_speed = AgentParams {
+            max_speed: 0.0,
+            ..AgentParams::default()
+        };
+        assert!(zero_speed.validate().is_ok());
+    }
+}

@@ -1,0 +1,327 @@
+//! [`World`]: the agents, the obstacles and the neighbour index, owned together, for users
+//! who just want `world.step()`.
+
+use crate::agents::AgentColumns;
+use crate::grid::Grid;
+use crate::handle::{AgentHandle, HandleMap, NoSuchAgent};
+use crate::obstacles::{ObstacleError, ObstacleKind, ObstacleSet};
+use crate::params::{AgentParams, ParamError, StepParams};
+use crate::pipeline::{self, Scratch};
+use glam::Vec2;
+use std::fmt;
+
+/// Why an agent could not be added or changed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AgentError {
+    /// The handle is stale or foreign.
+    NoSuchAgent(NoSuchAgent),
+    /// A parameter is out of range.
+    Param(ParamError),
+    /// A position or velocity is NaN or infinite.
+    NonFinite {
+        /// What was given: `"position"`, `"velocity"` or `"pref_velocity"`.
+        what: &'static str,
+    },
+}
+
+impl fmt::Display for AgentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AgentError::NoSuchAgent(e) => e.fmt(f),
+            AgentError::Param(e) => e.fmt(f),
+            AgentError::NonFinite { what } => write!(f, "{what} must be finite"),
+        }
+    }
+}
+
+impl std::error::Error for AgentError {}
+
+impl From<NoSuchAgent> for AgentError {
+    fn from(e: NoSuchAgent) -> Self {
+        AgentError::NoSuchAgent(e)
+    }
+}
+
+impl From<ParamError> for AgentError {
+    fn from(e: ParamError) -> Self {
+        AgentError::Param(e)
+    }
+}
+
+fn finite(v: Vec2, what: &'static str) -> Result<(), AgentError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(AgentError::NonFinite { what })
+    }
+}
+
+/// A crowd: agents in columns, static obstacles, and the step that moves them.
+///
+/// Agents are added and removed between steps in O(1) and addressed by [`AgentHandle`].
+/// Internally they live in dense columns whose order is an implementation detail; the
+/// slices returned by [`World::positions`] and friends are in the order of
+/// [`World::handles`].
+#[derive(Debug)]
+pub struct World {
+    params: StepParams,
+    defaults: AgentParams,
+    agents: AgentColumns,
+    handles: HandleMap,
+    obstacles: ObstacleSet,
+    grid: Grid,
+    new_velocity: Vec<Vec2>,
+    next_seq: u64,
+    steps: u64,
+}
+
+impl Default for World {
+    fn default() -> Self {
+        World::new(StepParams::default()).expect("default parameters are valid")
+    }
+}
+
+impl World {
+    /// An empty world with the given step parameters and RVO2's Circle defaults for agents.
+    pub fn new(params: StepParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(World {
+            params,
+            defaults: AgentParams::default(),
+            agents: AgentColumns::default(),
+            handles: HandleMap::default(),
+            obstacles: ObstacleSet::new(),
+            grid: Grid::new(),
+            new_velocity: Vec::new(),
+            next_seq: 0,
+            steps: 0,
+        })
+    }
+
+    /// An empty world stepping by `time_step` seconds.
+    pub fn with_time_step(time_step: f32) -> Result<Self, ParamError> {
+        World::new(StepParams {
+            time_step,
+            ..StepParams::default()
+        })
+    }
+
+    /// The step parameters.
+    pub fn step_params(&self) -> &StepParams {
+        &self.params
+    }
+
+    /// Replaces the step parameters.
+    pub fn set_step_params(&mut self, params: StepParams) -> Result<(), ParamError> {
+        params.validate()?;
+        self.params = params;
+        Ok(())
+    }
+
+    /// The parameters given to agents added with [`World::add_agent`].
+    pub fn agent_defaults(&self) -> &AgentParams {
+        &self.defaults
+    }
+
+    /// Sets the parameters given to agents added from now on with [`World::add_agent`]
+    /// (RVO2's `setAgentDefaults`).
+    pub fn set_agent_defaults(&mut self, defaults: AgentParams) -> Result<(), ParamError> {
+        defaults.validate()?;
+        self.defaults = defaults;
+        Ok(())
+    }
+
+    /// Adds an agent at `position` (m) with the world's default parameters, at rest.
+    pub fn add_agent(&mut self, position: Vec2) -> Result<AgentHandle, AgentError> {
+        let defaults = self.defaults;
+        self.add_agent_with(position, &defaults)
+    }
+
+    /// Adds an agent at `position` (m) with its own parameters, at rest.
+    pub fn add_agent_with(
+        &mut self,
+        position: Vec2,
+        params: &AgentParams,
+    ) -> Result<AgentHandle, AgentError> {
+        finite(position, "position")?;
+        params.validate()?;
+        let dense = self.agents.len() as u32;
+        let handle = self.handles.insert(dense);
+        let seq = self.next_seq;
+        self.next_seq += 1;
+        self.agents
+            .push(position, params, seq, handle.into_raw_parts().0);
+        Ok(handle)
+    }
+
+    /// Removes an agent. Its handle is refused from then on.
+    pub fn remove_agent(&mut self, handle: AgentHandle) -> Result<(), NoSuchAgent> {
+        let dense = self.handles.remove(handle)?;
+        if let Some(moved) = self.agents.swap_remove(dense) {
+            self.handles.relocate(moved, dense as u32);
+        }
+        Ok(())
+    }
+
+    /// Whether the handle names a live agent of this world.
+    pub fn contains(&self, handle: AgentHandle) -> bool {
+        self.handles.get(handle).is_ok()
+    }
+
+    /// Number of agents.
+    pub fn len(&self) -> usize {
+        self.agents.len()
+    }
+
+    /// Whether the world has no agents.
+    pub fn is_empty(&self) -> bool {
+        self.agents.is_empty()
+    }
+
+    /// Position of an agent, m.
+    pub fn position(&self, handle: AgentHandle) -> Result<Vec2, NoSuchAgent> {
+        Ok(self.agents.position[self.handles.get(handle)?])
+    }
+
+    /// Moves an agent (teleport), m.
+    pub fn set_position(&mut self, handle: AgentHandle, position: Vec2) -> Result<(), AgentError> {
+        finite(position, "position")?;
+        let i = self.handles.get(handle)?;
+        self.agents.position[i] = position;
+        Ok(())
+    }
+
+    /// Velocity of an agent after the last step, m/s.
+    pub fn velocity(&self, handle: AgentHandle) -> Result<Vec2, NoSuchAgent> {
+        Ok(self.agents.velocity[self.handles.get(handle)?])
+    }
+
+    /// Sets an agent's current velocity, m/s.
+    pub fn set_velocity(&mut self, handle: AgentHandle, velocity: Vec2) -> Result<(), AgentError> {
+        finite(velocity, "velocity")?;
+        let i = self.handles.get(handle)?;
+        self.agents.velocity[i] = velocity;
+        Ok(())
+    }
+
+    /// The velocity the agent would take without anyone around, m/s.
+    pub fn pref_velocity(&self, handle: AgentHandle) -> Result<Vec2, NoSuchAgent> {
+        Ok(self.agents.pref_velocity[self.handles.get(handle)?])
+    }
+
+    /// Sets the velocity the agent would take without anyone around, m/s.
+    pub fn set_pref_velocity(
+        &mut self,
+        handle: AgentHandle,
+        velocity: Vec2,
+    ) -> Result<(), AgentError> {
+        finite(velocity, "pref_velocity")?;
+        let i = self.handles.get(handle)?;
+        self.agents.pref_velocity[i] = velocity;
+        Ok(())
+    }
+
+    /// The parameters of an agent.
+    pub fn agent_params(&self, handle: AgentHandle) -> Result<AgentParams, NoSuchAgent> {
+        Ok(self.agents.params(self.handles.get(handle)?))
+    }
+
+    /// Changes the parameters of an agent.
+    pub fn set_agent_params(
+        &mut self,
+        handle: AgentHandle,
+        params: &AgentParams,
+    ) -> Result<(), AgentError> {
+        params.validate()?;
+        let i = self.handles.get(handle)?;
+        self.agents.set_params(i, params);
+        Ok(())
+    }
+
+    /// Handles of all agents, in the order of [`World::positions`].
+    pub fn handles(&self) -> impl ExactSizeIterator<Item = AgentHandle> + '_ {
+        self.agents.slot.iter().map(|&s| self.handles.handle_of(s))
+    }
+
+    /// Positions of all agents, m, in the order of [`World::handles`].
+    pub fn positions(&self) -> &[Vec2] {
+        &self.agents.position
+    }
+
+    /// Velocities of all agents, m/s, in the order of [`World::handles`].
+    pub fn velocities(&self) -> &[Vec2] {
+        &self.agents.velocity
+    }
+
+    /// Radii of all agents, m, in the order of [`World::handles`].
+    pub fn radii(&self) -> &[f32] {
+        &self.agents.radius
+    }
+
+    /// Preferred velocities of all agents, m/s, in the order of [`World::handles`], for
+    /// setting many at once (a navigation layer).
+    pub fn pref_velocities_mut(&mut self) -> &mut [Vec2] {
+        &mut self.agents.pref_velocity
+    }
+
+    /// Adds a static obstacle; see [`crate::obstacles`] for winding rules.
+    pub fn add_obstacle(
+        &mut self,
+        vertices: &[Vec2],
+        kind: ObstacleKind,
+    ) -> Result<usize, ObstacleError> {
+        self.obstacles.add(vertices, kind)
+    }
+
+    /// The static obstacles.
+    pub fn obstacles(&self) -> &ObstacleSet {
+        &self.obstacles
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Simulated time so far, s.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.params.time_step as f64
+    }
+
+    /// Advances the world by one time step.
+    ///
+    /// Runs on the current rayon thread pool; to choose the number of threads, call it
+    /// inside `pool.install(|| world.step())`. The result is bitwise the same whatever the
+    /// number of threads.
+    pub fn step(&mut self) {
+        pipeline::step(
+            &mut self.agents,
+            &self.obstacles,
+            &mut self.grid,
+            &self.params,
+            &mut self.new_velocity,
+        );
+        self.steps += 1;
+    }
+
+    /// The agent neighbours that the next step will consider for `handle`, nearest first.
+    pub fn agent_neighbors(
+        &mut self,
+        handle: AgentHandle,
+    ) -> Result<Vec<AgentHandle>, NoSuchAgent> {
+        let i = self.handles.get(handle)?;
+        pipeline::rebuild_index(&self.agents, &mut self.grid);
+        let mut scratch = Scratch::default();
+        pipeline::find_neighbors(&self.agents, &self.obstacles, &self.grid, i, &mut scratch);
+        Ok(scratch
+            .agent_neighbors
+            .iter()
+            .map(|n| self.handles.handle_of(self.agents.slot[n.index as usize]))
+            .collect())
+    }
+
+    /// Read access to the columns, for tools that process all agents at once.
+    pub fn columns(&self) -> &AgentColumns {
+        &self.agents
+    }
+}
