@@ -44,6 +44,20 @@ fn blocks_agrees_with_rvo2_through_step_200() {
 }
 
 #[test]
+fn circle_and_blocks_match_rvo2_bit_for_bit_through_step_300() {
+    // f32 in RVO2's order of operations reproduces RVO2 exactly while neighbour distance
+    // ties are broken alike; any change to the arithmetic shows up here first.
+    for (name, build) in [
+        ("circle", circle_scene as fn(&[Sample]) -> Scene),
+        ("blocks", blocks_scene),
+    ] {
+        for (step, err) in max_errors(name, build, 300) {
+            assert_eq!(err, 0.0, "{name} step {step}: max position error {err} m");
+        }
+    }
+}
+
+#[test]
 fn circle_arrives_within_20_percent_of_rvo2_step_count() {
     let r = reference("circle");
     let rvo2_steps = fact(&r, "steps_to_arrival").expect("reference has an arrival step");

@@ -274,3 +274,72 @@ fn insert(out: &mut Vec<AgentNeighbor>, cand: AgentNeighbor, grow: bool) {
     }
     out[i] = cand;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The k nearest by brute force, with the same key and strict range.
+    fn brute(points: &[Vec2], i: usize, k: usize, range_sq: f32, seq: &[u64]) -> Vec<u32> {
+        let mut all: Vec<(f32, u64, u32)> = points
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != i)
+            .map(|(j, p)| (abs_sq(points[i] - *p), seq[j], j as u32))
+            .filter(|e| e.0 < range_sq)
+            .collect();
+        all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        all.truncate(k);
+        all.into_iter().map(|e| e.2).collect()
+    }
+
+    fn check(points: &[Vec2], k: usize, range: f32) {
+        // Insertion order unrelated to column order, to exercise the tie-breaker.
+        let seq: Vec<u64> = (0..points.len() as u64)
+            .map(|s| (s * 7919) % 10007)
+            .collect();
+        let mut grid = Grid::new();
+        grid.rebuild(points);
+        let mut out = Vec::new();
+        for i in 0..points.len() {
+            grid.k_nearest(points[i], i as u32, k, range * range, &seq, &mut out);
+            let got: Vec<u32> = out.iter().map(|n| n.index).collect();
+            assert_eq!(got, brute(points, i, k, range * range, &seq), "agent {i}");
+        }
+    }
+
+    #[test]
+    fn k_nearest_matches_brute_force_on_random_points() {
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let points: Vec<Vec2> = (0..800)
+            .map(|_| Vec2::new(next() * 200.0 - 100.0, next() * 60.0))
+            .collect();
+        check(&points, 10, 15.0);
+        check(&points, 3, 4.0);
+        check(&points, 0, 15.0);
+    }
+
+    #[test]
+    fn k_nearest_matches_brute_force_on_a_lattice_full_of_ties() {
+        let points: Vec<Vec2> = (0..400)
+            .map(|i| Vec2::new((i % 20) as f32 * 2.0, (i / 20) as f32 * 2.0))
+            .collect();
+        check(&points, 10, 15.0);
+        check(&points, 4, 2.5);
+    }
+
+    #[test]
+    fn degenerate_layouts_do_not_break_the_grid() {
+        // All on one point, all on a line, a single agent.
+        check(&vec![Vec2::new(3.0, 3.0); 50], 10, 1.0);
+        let line: Vec<Vec2> = (0..100).map(|i| Vec2::new(i as f32, 0.0)).collect();
+        check(&line, 10, 15.0);
+        check(&[Vec2::ZERO], 10, 15.0);
+    }
+}

@@ -1,0 +1,107 @@
+//! Generational handles: adding and removing agents between steps.
+
+use throng_core::glam::Vec2;
+use throng_core::{AgentError, AgentHandle, NoSuchAgent, World};
+
+/// A 10 × 10 lattice of agents (many exact distance ties) walking right.
+fn lattice(world: &mut World) -> Vec<AgentHandle> {
+    let mut handles = Vec::new();
+    for i in 0..10 {
+        for j in 0..10 {
+            let h = world
+                .add_agent(Vec2::new(i as f32 * 4.0, j as f32 * 4.0))
+                .unwrap();
+            world.set_pref_velocity(h, Vec2::X).unwrap();
+            handles.push(h);
+        }
+    }
+    handles
+}
+
+#[test]
+fn stale_handles_are_refused_after_removal_and_slot_reuse() {
+    let mut world = World::default();
+    let hs = lattice(&mut world);
+    world.step();
+    world.remove_agent(hs[17]).unwrap();
+    assert_eq!(world.remove_agent(hs[17]), Err(NoSuchAgent(hs[17])));
+    assert!(matches!(
+        world.set_pref_velocity(hs[17], Vec2::Y),
+        Err(AgentError::NoSuchAgent(_))
+    ));
+    // A newcomer may reuse the slot but never answers to the old handle.
+    let newcomer = world.add_agent(Vec2::new(100.0, 100.0)).unwrap();
+    assert_eq!(newcomer.into_raw_parts().0, hs[17].into_raw_parts().0);
+    assert!(world.position(hs[17]).is_err());
+    assert_eq!(world.position(newcomer).unwrap(), Vec2::new(100.0, 100.0));
+    assert_eq!(world.len(), 100);
+    // Every other handle still finds its own agent.
+    for (k, h) in hs.iter().enumerate().filter(|(k, _)| *k != 17) {
+        let p = world.position(*h).unwrap();
+        let start = Vec2::new((k / 10) as f32 * 4.0, (k % 10) as f32 * 4.0);
+        assert!(
+            (p.y - start.y).abs() < 1.0 && p.x >= start.x,
+            "agent {k} at {p}"
+        );
+    }
+}
+
+#[test]
+fn adding_and_removing_while_stepping_keeps_everyone_consistent() {
+    let mut world = World::default();
+    let mut live = lattice(&mut world);
+    for step in 0..60 {
+        if step % 3 == 0 {
+            let h = live.remove(step % live.len());
+            world.remove_agent(h).unwrap();
+        }
+        if step % 4 == 0 {
+            let h = world
+                .add_agent(Vec2::new(-30.0, step as f32 * 2.0))
+                .unwrap();
+            world.set_pref_velocity(h, Vec2::X).unwrap();
+            live.push(h);
+        }
+        world.step();
+        assert_eq!(world.len(), live.len());
+        let listed: std::collections::BTreeSet<_> = world.handles().collect();
+        let expected: std::collections::BTreeSet<_> = live.iter().copied().collect();
+        assert_eq!(listed, expected);
+    }
+}
+
+#[test]
+fn neighbours_after_removals_equal_those_of_a_fresh_world() {
+    let mut world = World::default();
+    let hs = lattice(&mut world);
+    let removed: Vec<usize> = vec![0, 5, 11, 12, 13, 44, 45, 46, 99, 50, 51];
+    for &k in &removed {
+        world.remove_agent(hs[k]).unwrap();
+    }
+    let mut fresh = World::default();
+    let mut fresh_of = std::collections::HashMap::new();
+    for (k, h) in hs.iter().enumerate() {
+        if removed.contains(&k) {
+            continue;
+        }
+        let f = fresh.add_agent(world.position(*h).unwrap()).unwrap();
+        fresh_of.insert(*h, f);
+    }
+    let mut compared = 0;
+    for (k, h) in hs.iter().enumerate() {
+        if removed.contains(&k) {
+            continue;
+        }
+        let got: Vec<AgentHandle> = world
+            .agent_neighbors(*h)
+            .unwrap()
+            .iter()
+            .map(|n| fresh_of[n])
+            .collect();
+        let want = fresh.agent_neighbors(fresh_of[h]).unwrap();
+        assert_eq!(got, want, "neighbours of agent {k}");
+        assert_eq!(got.len(), 10);
+        compared += 1;
+    }
+    assert_eq!(compared, 89);
+}

@@ -1,0 +1,212 @@
+//! Small situations with a known right answer: pairs of agents and an agent near walls.
+
+use throng_core::glam::Vec2;
+use throng_core::math::{abs_sq, normalize};
+use throng_core::{AgentHandle, AgentParams, ObstacleKind, StepParams, World};
+
+fn world(time_step: f32) -> World {
+    World::new(StepParams {
+        time_step,
+        ..StepParams::default()
+    })
+    .unwrap()
+}
+
+fn steer(world: &mut World, agent: AgentHandle, goal: Vec2) {
+    let g = goal - world.position(agent).unwrap();
+    let v = if abs_sq(g) > 1.0 { normalize(g) } else { g };
+    world.set_pref_velocity(agent, v).unwrap();
+}
+
+/// Runs until both agents are near their goals; returns the smallest gap (centre distance
+/// minus the radius sum) seen on the way.
+fn run_pair(world: &mut World, agents: [(AgentHandle, Vec2); 2], steps: usize) -> f32 {
+    let mut min_gap = f32::INFINITY;
+    let radius_sum = world.agent_params(agents[0].0).unwrap().radius
+        + world.agent_params(agents[1].0).unwrap().radius;
+    for _ in 0..steps {
+        for (h, g) in agents {
+            steer(world, h, g);
+        }
+        world.step();
+        let d = world
+            .position(agents[0].0)
+            .unwrap()
+            .distance(world.position(agents[1].0).unwrap());
+        min_gap = min_gap.min(d - radius_sum);
+    }
+    min_gap
+}
+
+#[test]
+fn two_agents_head_on_pass_without_touching() {
+    let mut w = world(0.25);
+    // A tiny offset: ORCA (like RVO2) has no preference between left and right, and an
+    // exactly symmetric pair is the subject of the robustness tests.
+    let a = w.add_agent(Vec2::new(-20.0, 0.0)).unwrap();
+    let b = w.add_agent(Vec2::new(20.0, 0.01)).unwrap();
+    let ga = Vec2::new(20.0, 0.0);
+    let gb = Vec2::new(-20.0, 0.0);
+    let gap = run_pair(&mut w, [(a, ga), (b, gb)], 400);
+    assert!(gap > -1e-3, "agents overlapped by {}", -gap);
+    assert!(w.position(a).unwrap().distance(ga) < 1.5);
+    assert!(w.position(b).unwrap().distance(gb) < 1.5);
+    // They passed each other sideways, in opposite directions (reciprocity).
+}
+
+#[test]
+fn two_agents_at_right_angles_cross_without_touching() {
+    let mut w = world(0.25);
+    let a = w.add_agent(Vec2::new(-20.0, 0.0)).unwrap();
+    // B starts 3 m farther out: an exactly mirror-symmetric crossing is a deadlock for
+    // plain ORCA (and RVO2), the subject of the robustness tests.
+    let b = w.add_agent(Vec2::new(0.0, -23.0)).unwrap();
+    let ga = Vec2::new(20.0, 0.0);
+    let gb = Vec2::new(0.0, 20.0);
+    let gap = run_pair(&mut w, [(a, ga), (b, gb)], 400);
+    assert!(gap > -1e-3, "agents overlapped by {}", -gap);
+    assert!(w.position(a).unwrap().distance(ga) < 1.5);
+    assert!(w.position(b).unwrap().distance(gb) < 1.5);
+}
+
+#[test]
+fn head_on_agents_share_the_avoidance() {
+    // Both deviate: neither walks a straight line while the other dodges.
+    let mut w = world(0.25);
+    let a = w.add_agent(Vec2::new(-10.0, 0.0)).unwrap();
+    let b = w.add_agent(Vec2::new(10.0, 0.05)).unwrap();
+    let (mut max_a, mut max_b) = (0.0f32, 0.0f32);
+    for _ in 0..80 {
+        steer(&mut w, a, Vec2::new(10.0, 0.0));
+        steer(&mut w, b, Vec2::new(-10.0, 0.05));
+        w.step();
+        max_a = max_a.max(w.position(a).unwrap().y.abs());
+        max_b = max_b.max((w.position(b).unwrap().y - 0.05).abs());
+    }
+    assert!(max_a > 0.5 && max_b > 0.5, "deviations {max_a} and {max_b}");
+    assert!((max_a - max_b).abs() < 0.25 * max_a.max(max_b));
+}
+
+fn wall_world() -> World {
+    let mut w = world(0.1);
+    w.set_agent_defaults(AgentParams {
+        radius: 0.5,
+        max_speed: 2.0,
+        neighbor_dist: 5.0,
+        max_neighbors: 10,
+        time_horizon: 2.0,
+        time_horizon_obst: 2.0,
+    })
+    .unwrap();
+    w
+}
+
+/// Steps an agent towards `goal`; returns the largest penetration into any obstacle
+/// (radius minus distance to the nearest edge, or the whole radius plus depth when the
+/// centre is inside) and the final position.
+fn run_near_obstacles(w: &mut World, agent: AgentHandle, goal: Vec2, steps: usize) -> (f32, Vec2) {
+    let radius = w.agent_params(agent).unwrap().radius;
+    let mut worst = f32::NEG_INFINITY;
+    for _ in 0..steps {
+        steer(w, agent, goal);
+        w.step();
+        let p = w.position(agent).unwrap();
+        let d = w.obstacles().distance_to_edges(p);
+        let pen = if w.obstacles().contains_point(p) {
+            radius + d
+        } else {
+            radius - d
+        };
+        worst = worst.max(pen);
+    }
+    (worst, w.position(agent).unwrap())
+}
+
+#[test]
+fn agent_slides_along_a_wall_it_walks_into_obliquely() {
+    let mut w = wall_world();
+    // A long solid wall along y in [0, 1], the agent below it heading up and to the right.
+    w.add_obstacle(
+        &[
+            Vec2::new(-50.0, 0.0),
+            Vec2::new(50.0, 0.0),
+            Vec2::new(50.0, 1.0),
+            Vec2::new(-50.0, 1.0),
+        ],
+        ObstacleKind::Solid,
+    )
+    .unwrap();
+    let a = w.add_agent(Vec2::new(0.0, -3.0)).unwrap();
+    let goal = Vec2::new(30.0, 10.0);
+    let (worst, end) = run_near_obstacles(&mut w, a, goal, 300);
+    assert!(worst < 1e-3, "entered the wall by {worst}");
+    // It kept moving right along the wall instead of stopping at it.
+    assert!(end.x > 20.0, "ended at {end}");
+    assert!(end.y < 0.0 && end.y > -1.0, "not against the wall: {end}");
+}
+
+#[test]
+fn agent_walks_around_a_convex_corner() {
+    let mut w = wall_world();
+    // A square block; the agent must round its lower-right corner to reach the goal behind.
+    w.add_obstacle(
+        &[
+            Vec2::new(-5.0, 0.0),
+            Vec2::new(5.0, 0.0),
+            Vec2::new(5.0, 10.0),
+            Vec2::new(-5.0, 10.0),
+        ],
+        ObstacleKind::Solid,
+    )
+    .unwrap();
+    let a = w.add_agent(Vec2::new(4.0, -3.0)).unwrap();
+    // The goal is straight above, past the block's right side.
+    let goal = Vec2::new(6.0, 14.0);
+    let (worst, end) = run_near_obstacles(&mut w, a, goal, 400);
+    assert!(worst < 1e-3, "entered the block by {worst}");
+    assert!(end.distance(goal) < 0.5, "ended at {end}");
+}
+
+#[test]
+fn agent_stays_out_of_a_non_convex_corner() {
+    let mut w = wall_world();
+    // An L-shaped block (counter-clockwise); its inner corner at (2, 2) is non-convex. The
+    // agent heads for a goal beyond the inner corner, so it is pushed into the notch
+    // between the two arms and must stay out of both.
+    let l = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(10.0, 0.0),
+        Vec2::new(10.0, 2.0),
+        Vec2::new(2.0, 2.0),
+        Vec2::new(2.0, 10.0),
+        Vec2::new(0.0, 10.0),
+    ];
+    w.add_obstacle(&l, ObstacleKind::Solid).unwrap();
+    assert!(!w.obstacles().vertices()[3].is_convex);
+    let a = w.add_agent(Vec2::new(8.0, 8.0)).unwrap();
+    let goal = Vec2::new(-5.0, -5.0);
+    let (worst, end) = run_near_obstacles(&mut w, a, goal, 300);
+    assert!(worst < 1e-3, "entered the obstacle by {worst}");
+    // Trapped in the notch, against the corner: close to (2.5, 2.5), never inside.
+    assert!(end.distance(Vec2::new(2.5, 2.5)) < 0.5, "ended at {end}");
+}
+
+#[test]
+fn agent_inside_a_boundary_stays_inside() {
+    let mut w = wall_world();
+    // A room, clockwise: agents stay inside. The goal lies outside the room.
+    w.add_obstacle(
+        &[
+            Vec2::new(-5.0, -5.0),
+            Vec2::new(-5.0, 5.0),
+            Vec2::new(5.0, 5.0),
+            Vec2::new(5.0, -5.0),
+        ],
+        ObstacleKind::Boundary,
+    )
+    .unwrap();
+    let a = w.add_agent(Vec2::ZERO).unwrap();
+    let (worst, end) = run_near_obstacles(&mut w, a, Vec2::new(20.0, 3.0), 200);
+    assert!(worst < 1e-3, "left the room by {worst}");
+    assert!(end.x > 4.0 && end.x < 4.5, "not against the wall: {end}");
+}
