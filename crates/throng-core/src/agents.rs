@@ -27,9 +27,10 @@ pub struct AgentColumns {
     pub time_horizon: Vec<f32>,
     /// Obstacle time horizon, s.
     pub time_horizon_obst: Vec<f32>,
-    /// Insertion order, unique per world: breaks exact distance ties between neighbours so
-    /// results never depend on where an agent sits in the columns.
-    pub seq: Vec<u64>,
+    /// Insertion order, unique per world (renumbered densely, keeping the order, should it
+    /// ever run out of `u32`): breaks exact distance ties between neighbours so results
+    /// never depend on where an agent sits in the columns.
+    pub seq: Vec<u32>,
     /// Handle slot of each agent.
     pub slot: Vec<u32>,
 }
@@ -46,7 +47,7 @@ impl AgentColumns {
     }
 
     /// Appends an agent; returns its column position.
-    pub fn push(&mut self, position: Vec2, params: &AgentParams, seq: u64, slot: u32) -> usize {
+    pub fn push(&mut self, position: Vec2, params: &AgentParams, seq: u32, slot: u32) -> usize {
         self.position.push(position);
         self.velocity.push(Vec2::ZERO);
         self.pref_velocity.push(Vec2::ZERO);

@@ -7,34 +7,47 @@
 //! lie contiguously in [`Grid::entries`] together with their positions, so a query reads
 //! neighbouring memory instead of chasing indices.
 
+use crate::agents::AgentColumns;
 use crate::math::abs_sq;
 use glam::Vec2;
 
-/// One agent as stored in the grid: its position and its column index.
+/// One agent as stored in the grid: everything another agent's ORCA line needs, so that the
+/// velocity stage reads neighbours from memory laid out in cell order rather than gathering
+/// from the columns.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GridEntry {
     /// Position, m.
     pub position: Vec2,
-    /// Column index of the agent.
-    pub index: u32,
+    /// Velocity, m/s.
+    pub velocity: Vec2,
+    /// Radius, m.
+    pub radius: f32,
+    /// Insertion order of the agent (the distance tie-breaker).
+    pub order: u32,
 }
 
-/// An agent neighbour found by a query: squared distance, insertion order, column index.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// An agent neighbour found by a query.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct AgentNeighbor {
-    /// Squared centre distance, m².
-    pub dist_sq: f32,
-    /// Insertion order of the neighbour (the tie-breaker).
-    pub seq: u64,
-    /// Column index of the neighbour.
-    pub index: u32,
+    /// The ordering key: the bits of the squared distance above the insertion order.
+    /// Squared distances are never negative, so their bit patterns order like the values,
+    /// and one integer comparison orders by (distance², insertion order).
+    pub key: u64,
+    /// Position of the neighbour in [`Grid::entries`].
+    pub entry: u32,
 }
 
 impl AgentNeighbor {
+    /// Squared centre distance, m².
     #[inline(always)]
-    fn before(&self, other: &AgentNeighbor) -> bool {
-        self.dist_sq < other.dist_sq || (self.dist_sq == other.dist_sq && self.seq < other.seq)
+    pub fn dist_sq(&self) -> f32 {
+        f32::from_bits((self.key >> 32) as u32)
     }
+}
+
+#[inline(always)]
+fn key(dist_sq: f32, order: u32) -> u64 {
+    ((dist_sq.to_bits() as u64) << 32) | order as u64
 }
 
 /// A uniform grid over the agents.
@@ -45,9 +58,12 @@ pub struct Grid {
     inv_cell: f32,
     cols: i32,
     rows: i32,
-    /// `cell_start[c]..cell_start[c + 1]` are the entries of cell `c` (row-major).
+    /// `cell_start[c]..cell_start[c + 1]` are the entries of cell `c` (row-major), so the
+    /// cells `x0..=x1` of one row are one contiguous slice.
     cell_start: Vec<u32>,
     entries: Vec<GridEntry>,
+    /// Column index of the agent of each entry.
+    agent_of_entry: Vec<u32>,
     cell_of: Vec<u32>,
 }
 
@@ -72,17 +88,29 @@ impl Grid {
         &self.entries
     }
 
-    #[inline(always)]
-    fn cell_coords(&self, p: Vec2) -> (i32, i32) {
-        // `as` saturates (and maps NaN to 0), so a wild position cannot index out of range.
-        let cx = ((p.x - self.origin.x) * self.inv_cell) as i32;
-        let cy = ((p.y - self.origin.y) * self.inv_cell) as i32;
-        (cx.clamp(0, self.cols - 1), cy.clamp(0, self.rows - 1))
+    /// The column index of the agent of each entry.
+    pub fn agent_of_entry(&self) -> &[u32] {
+        &self.agent_of_entry
     }
 
-    /// Rebuilds the grid over `positions`. Reuses its buffers: no allocation once they have
-    /// grown to the agent count.
-    pub fn rebuild(&mut self, positions: &[Vec2]) {
+    #[inline(always)]
+    fn col_of(&self, x: f32) -> i32 {
+        // `as` saturates (and maps NaN to 0), so a wild position cannot index out of range.
+        (((x - self.origin.x) * self.inv_cell) as i32).clamp(0, self.cols - 1)
+    }
+
+    #[inline(always)]
+    fn row_of(&self, y: f32) -> i32 {
+        (((y - self.origin.y) * self.inv_cell) as i32).clamp(0, self.rows - 1)
+    }
+
+    /// Rebuilds the grid from the agents' columns. `cell_hint` (m) is the largest cell
+    /// worth having (about half the neighbour distance); the cell shrinks towards the mean
+    /// agent spacing in dense crowds and grows in sparse worlds so that there are never
+    /// more than about four cells per agent. Reuses its buffers: no allocation once they
+    /// have grown to the agent count.
+    pub fn rebuild(&mut self, agents: &AgentColumns, cell_hint: f32) {
+        let positions = &agents.position;
         let n = positions.len();
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         for p in positions.iter().filter(|p| p.is_finite()) {
@@ -95,11 +123,14 @@ impl Grid {
         }
         let extent = hi - lo;
         let count = n.max(1) as f32;
-        // About one agent per cell on average, and at most ~4 n cells however sparse.
-        let mut cell = (extent.x * extent.y / count).sqrt();
+        let spacing = (extent.x * extent.y / count).sqrt();
+        let mut cell = (1.5 * spacing).min(cell_hint.max(1e-3));
         cell = cell
             .max(extent.x.max(extent.y) / (4.0 * count))
             .max(1e-3 * (1.0 + extent.x.max(extent.y)));
+        if !cell.is_finite() {
+            cell = 1.0;
+        }
         loop {
             let cols = (extent.x / cell) as u64 + 1;
             let rows = (extent.y / cell) as u64 + 1;
@@ -119,8 +150,7 @@ impl Grid {
         self.cell_start.resize(cells + 1, 0);
         self.cell_of.clear();
         for p in positions {
-            let (cx, cy) = self.cell_coords(*p);
-            let c = (cy * self.cols + cx) as u32;
+            let c = (self.row_of(p.y) * self.cols + self.col_of(p.x)) as u32;
             self.cell_of.push(c);
             self.cell_start[c as usize + 1] += 1;
         }
@@ -129,15 +159,20 @@ impl Grid {
         }
         self.entries.clear();
         self.entries.resize(n, GridEntry::default());
+        self.agent_of_entry.clear();
+        self.agent_of_entry.resize(n, 0);
         // Stable placement: within a cell, entries keep column order. `cell_start[c]` is
         // used as the running insertion point and restored afterwards.
-        for (i, p) in positions.iter().enumerate() {
+        for i in 0..n {
             let c = self.cell_of[i] as usize;
             let at = self.cell_start[c] as usize;
             self.entries[at] = GridEntry {
-                position: *p,
-                index: i as u32,
+                position: positions[i],
+                velocity: agents.velocity[i],
+                radius: agents.radius[i],
+                order: agents.seq[i],
             };
+            self.agent_of_entry[at] = i as u32;
             self.cell_start[c] += 1;
         }
         for c in (1..=cells).rev() {
@@ -146,133 +181,121 @@ impl Grid {
         self.cell_start[0] = 0;
     }
 
-    /// The `k` nearest agents to `position` closer than `sqrt(range_sq)`, excluding the agent
-    /// `exclude`, ordered by (squared distance, insertion order).
+    /// The `k` nearest agents to entry `me` closer than `sqrt(range_sq)`, ordered by
+    /// (squared distance, insertion order), into `out` (cleared and reused).
     ///
-    /// The result does not depend on the order in which cells or entries are visited: the
-    /// ordering key is total. `seq` maps column index to insertion order. `out` is cleared
-    /// and reused.
-    pub fn k_nearest(
-        &self,
-        position: Vec2,
-        exclude: u32,
-        k: usize,
-        range_sq: f32,
-        seq: &[u64],
-        out: &mut Vec<AgentNeighbor>,
-    ) {
+    /// The result does not depend on the order in which entries are visited, since the
+    /// ordering key is total: it is exactly the `k` smallest keys within range.
+    pub fn k_nearest(&self, me: u32, k: usize, range_sq: f32, out: &mut Vec<AgentNeighbor>) {
         out.clear();
-        if k == 0 || self.entries.is_empty() {
+        if k == 0 || self.entries.is_empty() || !(range_sq > 0.0) {
             return;
         }
-        let (cx, cy) = self.cell_coords(position);
-        let local = position - self.origin - Vec2::new(cx as f32, cy as f32) * self.cell;
-        let border = local
-            .x
-            .min(self.cell - local.x)
-            .min(local.y)
-            .min(self.cell - local.y)
-            .max(0.0);
-        let max_ring = cx.max(self.cols - 1 - cx).max(cy).max(self.rows - 1 - cy);
-        let mut limit = range_sq;
-        for d in 0..=max_ring {
-            if d > 0 {
-                // Nothing in ring `d` is nearer than this; the small margin keeps rounding
-                // from ever pruning an agent the exact search would take.
-                let lower = ((d - 1) as f32 * self.cell + border) * (1.0 - 1e-5);
-                if lower * lower > limit {
-                    break;
+        let position = self.entries[me as usize].position;
+        let cx = self.col_of(position.x);
+        let cy = self.row_of(position.y);
+        // Everything strictly inside the range, until k are known; then strictly before
+        // the k-th key.
+        let mut limit = key(range_sq, 0);
+        // First the 3 × 3 block around the agent: it usually holds the k nearest, so the
+        // search radius then shrinks to the k-th distance before the wider scan.
+        let (ax0, ax1) = ((cx - 1).max(0), (cx + 1).min(self.cols - 1));
+        let (ay0, ay1) = ((cy - 1).max(0), (cy + 1).min(self.rows - 1));
+        for y in [cy, cy - 1, cy + 1] {
+            if (ay0..=ay1).contains(&y) {
+                self.collect(y, ax0, ax1, position, me, k, &mut limit, out);
+            }
+        }
+        // Then rows outwards from the agent's, each over the columns the search circle
+        // reaches, skipping the block already scanned. The margins keep rounding from
+        // ever pruning an agent the exact search would take.
+        let mut d = 0;
+        loop {
+            let rows = [cy - d, cy + d];
+            let mut reached = false;
+            for &y in &rows[..if d == 0 { 1 } else { 2 }] {
+                if y < 0 || y >= self.rows {
+                    continue;
                 }
-            }
-            if d == 0 {
-                self.scan_cell(cx, cy, position, exclude, k, seq, &mut limit, out);
-                continue;
-            }
-            let (x0, x1) = ((cx - d).max(0), (cx + d).min(self.cols - 1));
-            for y in [cy - d, cy + d] {
-                if (0..self.rows).contains(&y) {
-                    for x in x0..=x1 {
-                        self.scan_cell(x, y, position, exclude, k, seq, &mut limit, out);
+                let band_lo = self.origin.y + y as f32 * self.cell;
+                let gap = (band_lo - position.y)
+                    .max(position.y - (band_lo + self.cell))
+                    .max(0.0);
+                let reach_sq = f32::from_bits((limit >> 32) as u32) * (1.0 + 1e-5);
+                let room = reach_sq - gap * gap;
+                if room < 0.0 {
+                    continue;
+                }
+                reached = true;
+                let half = room.sqrt() * (1.0 + 1e-5);
+                let (x0, x1) = (
+                    self.col_of(position.x - half),
+                    self.col_of(position.x + half),
+                );
+                if (ay0..=ay1).contains(&y) {
+                    if x0 < ax0 {
+                        self.collect(y, x0, ax0 - 1, position, me, k, &mut limit, out);
                     }
-                }
-            }
-            for y in (cy - d + 1).max(0)..=(cy + d - 1).min(self.rows - 1) {
-                for x in [cx - d, cx + d] {
-                    if (0..self.cols).contains(&x) {
-                        self.scan_cell(x, y, position, exclude, k, seq, &mut limit, out);
+                    if x1 > ax1 {
+                        self.collect(y, ax1 + 1, x1, position, me, k, &mut limit, out);
                     }
+                } else {
+                    self.collect(y, x0, x1, position, me, k, &mut limit, out);
                 }
             }
+            // Rows farther out are farther away: stop at the first pair out of reach.
+            if !reached || (cy - d <= 0 && cy + d >= self.rows - 1) {
+                break;
+            }
+            d += 1;
         }
     }
 
+    /// Offers every entry of cells `x0..=x1` of row `y` (one contiguous run) to the sorted
+    /// list `out` of at most `k` neighbours; `limit` is the key an entry must be below
+    /// (the range while the list is not full, then its last key).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn scan_cell(
+    fn collect(
         &self,
-        x: i32,
         y: i32,
+        x0: i32,
+        x1: i32,
         position: Vec2,
-        exclude: u32,
+        me: u32,
         k: usize,
-        seq: &[u64],
-        limit: &mut f32,
+        limit: &mut u64,
         out: &mut Vec<AgentNeighbor>,
     ) {
-        // Skip the cell when its box is out of range.
-        let lo = self.origin + Vec2::new(x as f32, y as f32) * self.cell;
-        let dx = (lo.x - position.x)
-            .max(position.x - (lo.x + self.cell))
-            .max(0.0);
-        let dy = (lo.y - position.y)
-            .max(position.y - (lo.y + self.cell))
-            .max(0.0);
-        if dx * dx + dy * dy > *limit * (1.0 + 1e-5) {
-            return;
-        }
-        let c = (y * self.cols + x) as usize;
-        let cell = &self.entries[self.cell_start[c] as usize..self.cell_start[c + 1] as usize];
-        for e in cell {
-            if e.index == exclude {
+        let row = (y * self.cols) as usize;
+        let start = self.cell_start[row + x0 as usize] as usize;
+        let end = self.cell_start[row + x1 as usize + 1] as usize;
+        for (e, entry) in self.entries[start..end].iter().enumerate() {
+            let key = key(abs_sq(position - entry.position), entry.order);
+            if key >= *limit {
                 continue;
             }
-            let dist_sq = abs_sq(position - e.position);
-            if dist_sq > *limit {
+            let entry = (start + e) as u32;
+            if entry == me {
                 continue;
             }
-            let cand = AgentNeighbor {
-                dist_sq,
-                seq: seq[e.index as usize],
-                index: e.index,
-            };
-            if out.len() < k {
-                // Not full yet: anything strictly inside the neighbour distance enters.
-                if dist_sq < *limit {
-                    insert(out, cand, true);
-                    if out.len() == k {
-                        *limit = out[k - 1].dist_sq;
-                    }
-                }
-            } else if cand.before(&out[k - 1]) {
-                insert(out, cand, false);
-                *limit = out[k - 1].dist_sq;
+            let cand = AgentNeighbor { key, entry };
+            let mut i = out.len();
+            if i < k {
+                out.push(cand);
+            } else {
+                i -= 1;
+            }
+            while i > 0 && out[i - 1].key > key {
+                out[i] = out[i - 1];
+                i -= 1;
+            }
+            out[i] = cand;
+            if out.len() == k {
+                *limit = out[k - 1].key;
             }
         }
     }
-}
-
-/// Inserts `cand` into the sorted list, growing it when `grow`, else dropping the last.
-#[inline(always)]
-fn insert(out: &mut Vec<AgentNeighbor>, cand: AgentNeighbor, grow: bool) {
-    if grow {
-        out.push(cand);
-    }
-    let mut i = out.len() - 1;
-    while i > 0 && cand.before(&out[i - 1]) {
-        out[i] = out[i - 1];
-        i -= 1;
-    }
-    out[i] = cand;
 }
 
 #[cfg(test)]
@@ -280,8 +303,8 @@ mod tests {
     use super::*;
 
     /// The k nearest by brute force, with the same key and strict range.
-    fn brute(points: &[Vec2], i: usize, k: usize, range_sq: f32, seq: &[u64]) -> Vec<u32> {
-        let mut all: Vec<(f32, u64, u32)> = points
+    fn brute(points: &[Vec2], i: usize, k: usize, range_sq: f32, seq: &[u32]) -> Vec<u32> {
+        let mut all: Vec<(f32, u32, u32)> = points
             .iter()
             .enumerate()
             .filter(|(j, _)| *j != i)
@@ -295,15 +318,23 @@ mod tests {
 
     fn check(points: &[Vec2], k: usize, range: f32) {
         // Insertion order unrelated to column order, to exercise the tie-breaker.
-        let seq: Vec<u64> = (0..points.len() as u64)
+        let seq: Vec<u32> = (0..points.len() as u32)
             .map(|s| (s * 7919) % 10007)
             .collect();
+        let mut agents = AgentColumns::default();
+        for (i, p) in points.iter().enumerate() {
+            agents.push(*p, &crate::AgentParams::default(), seq[i], i as u32);
+        }
         let mut grid = Grid::new();
-        grid.rebuild(points);
+        grid.rebuild(&agents, range / 2.0);
         let mut out = Vec::new();
-        for i in 0..points.len() {
-            grid.k_nearest(points[i], i as u32, k, range * range, &seq, &mut out);
-            let got: Vec<u32> = out.iter().map(|n| n.index).collect();
+        for e in 0..points.len() as u32 {
+            let i = grid.agent_of_entry()[e as usize] as usize;
+            grid.k_nearest(e, k, range * range, &mut out);
+            let got: Vec<u32> = out
+                .iter()
+                .map(|n| grid.agent_of_entry()[n.entry as usize])
+                .collect();
             assert_eq!(got, brute(points, i, k, range * range, &seq), "agent {i}");
         }
     }

@@ -39,45 +39,44 @@ const CHUNK: usize = 256;
 
 /// Stage 1: rebuilds the neighbour grid from the current positions.
 pub fn rebuild_index(agents: &AgentColumns, grid: &mut Grid) {
-    grid.rebuild(&agents.position);
+    let widest = agents.neighbor_dist.iter().fold(0.0f32, |m, d| m.max(*d));
+    grid.rebuild(agents, (0.5 * widest).max(1e-3));
 }
 
-/// Finds the agent and obstacle neighbours of agent `i` into `scratch`.
+/// Finds the agent and obstacle neighbours of the agent at grid entry `e` into `scratch`.
 pub fn find_neighbors(
     agents: &AgentColumns,
     obstacles: &ObstacleSet,
     grid: &Grid,
-    i: usize,
+    e: usize,
     scratch: &mut Scratch,
 ) {
+    let i = grid.agent_of_entry()[e] as usize;
     let position = agents.position[i];
     let range = agents.time_horizon_obst[i] * agents.max_speed[i] + agents.radius[i];
     obstacles.neighbors(position, range * range, &mut scratch.obstacle_neighbors);
     let k = agents.max_neighbors[i] as usize;
     let dist = agents.neighbor_dist[i];
-    grid.k_nearest(
-        position,
-        i as u32,
-        k,
-        dist * dist,
-        &agents.seq,
-        &mut scratch.agent_neighbors,
-    );
+    grid.k_nearest(e as u32, k, dist * dist, &mut scratch.agent_neighbors);
 }
 
-/// Builds the ORCA lines of agent `i` from the neighbours in `scratch` and solves for its
-/// new velocity.
+/// Builds the ORCA lines of the agent at grid entry `e` from the neighbours in `scratch`
+/// and solves for its new velocity.
 pub fn solve_agent(
     agents: &AgentColumns,
     obstacles: &ObstacleSet,
+    grid: &Grid,
     params: &StepParams,
-    i: usize,
+    e: usize,
     scratch: &mut Scratch,
 ) -> Vec2 {
+    let entries = grid.entries();
+    let mine = &entries[e];
+    let i = grid.agent_of_entry()[e] as usize;
     let me = AgentState {
-        position: agents.position[i],
-        velocity: agents.velocity[i],
-        radius: agents.radius[i],
+        position: mine.position,
+        velocity: mine.velocity,
+        radius: mine.radius,
     };
     scratch.lines.clear();
     obstacle_lines(
@@ -91,11 +90,11 @@ pub fn solve_agent(
     let inv_time_horizon = 1.0 / agents.time_horizon[i];
     let inv_time_step = 1.0 / params.time_step;
     for n in &scratch.agent_neighbors {
-        let j = n.index as usize;
+        let o = &entries[n.entry as usize];
         let other = OtherAgent {
-            position: agents.position[j],
-            velocity: agents.velocity[j],
-            radius: agents.radius[j],
+            position: o.position,
+            velocity: o.velocity,
+            radius: o.radius,
         };
         scratch.lines.push(agent_line(
             &me,
@@ -114,20 +113,8 @@ pub fn solve_agent(
     )
 }
 
-fn new_velocity(
-    agents: &AgentColumns,
-    obstacles: &ObstacleSet,
-    grid: &Grid,
-    params: &StepParams,
-    i: usize,
-    scratch: &mut Scratch,
-) -> Vec2 {
-    find_neighbors(agents, obstacles, grid, i, scratch);
-    solve_agent(agents, obstacles, params, i, scratch)
-}
-
-/// Stage 2: every agent's new velocity into `out`, in parallel above
-/// [`StepParams::serial_below`] agents.
+/// Stage 2: the new velocity of every agent, in grid-entry order, into `out`; in
+/// parallel above [`StepParams::serial_below`] agents.
 pub fn compute_velocities(
     agents: &AgentColumns,
     obstacles: &ObstacleSet,
@@ -142,7 +129,9 @@ pub fn compute_velocities(
         SCRATCH.with(|s| {
             let scratch = &mut s.borrow_mut();
             for (k, v) in slice.iter_mut().enumerate() {
-                *v = new_velocity(agents, obstacles, grid, params, c * CHUNK + k, scratch);
+                let e = c * CHUNK + k;
+                find_neighbors(agents, obstacles, grid, e, scratch);
+                *v = solve_agent(agents, obstacles, grid, params, e, scratch);
             }
         })
     };
@@ -157,16 +146,13 @@ pub fn compute_velocities(
     }
 }
 
-/// Stage 3: takes the new velocities and moves every agent, `p += v * dt`.
-pub fn integrate(agents: &mut AgentColumns, new_velocity: &[Vec2], time_step: f32) {
-    for ((v, p), nv) in agents
-        .velocity
-        .iter_mut()
-        .zip(agents.position.iter_mut())
-        .zip(new_velocity)
-    {
-        *v = *nv;
-        *p += *nv * time_step;
+/// Stage 3: takes the new velocities (in grid-entry order) and moves every agent,
+/// `p += v * dt`.
+pub fn integrate(agents: &mut AgentColumns, grid: &Grid, new_velocity: &[Vec2], time_step: f32) {
+    for (&i, nv) in grid.agent_of_entry().iter().zip(new_velocity) {
+        let i = i as usize;
+        agents.velocity[i] = *nv;
+        agents.position[i] += *nv * time_step;
     }
 }
 
@@ -180,5 +166,5 @@ pub fn step(
 ) {
     rebuild_index(agents, grid);
     compute_velocities(agents, obstacles, grid, params, new_velocity);
-    integrate(agents, new_velocity, params.time_step);
+    integrate(agents, grid, new_velocity, params.time_step);
 }

@@ -71,7 +71,7 @@ pub struct World {
     obstacles: ObstacleSet,
     grid: Grid,
     new_velocity: Vec<Vec2>,
-    next_seq: u64,
+    next_seq: u32,
     steps: u64,
 }
 
@@ -147,11 +147,25 @@ impl World {
         params.validate()?;
         let dense = self.agents.len() as u32;
         let handle = self.handles.insert(dense);
+        if self.next_seq == u32::MAX {
+            self.renumber_insertion_order();
+        }
         let seq = self.next_seq;
         self.next_seq += 1;
         self.agents
             .push(position, params, seq, handle.into_raw_parts().0);
         Ok(handle)
+    }
+
+    /// Renumbers the insertion order densely (0, 1, 2, … in the same order) once four
+    /// billion insertions have used up the counter.
+    fn renumber_insertion_order(&mut self) {
+        let mut by_seq: Vec<u32> = (0..self.agents.len() as u32).collect();
+        by_seq.sort_unstable_by_key(|&i| self.agents.seq[i as usize]);
+        for (rank, i) in by_seq.into_iter().enumerate() {
+            self.agents.seq[i as usize] = rank as u32;
+        }
+        self.next_seq = self.agents.len() as u32;
     }
 
     /// Removes an agent. Its handle is refused from then on.
@@ -311,12 +325,22 @@ impl World {
     ) -> Result<Vec<AgentHandle>, NoSuchAgent> {
         let i = self.handles.get(handle)?;
         pipeline::rebuild_index(&self.agents, &mut self.grid);
+        let e = self
+            .grid
+            .agent_of_entry()
+            .iter()
+            .position(|&a| a as usize == i)
+            .expect("every agent has a grid entry");
         let mut scratch = Scratch::default();
-        pipeline::find_neighbors(&self.agents, &self.obstacles, &self.grid, i, &mut scratch);
+        pipeline::find_neighbors(&self.agents, &self.obstacles, &self.grid, e, &mut scratch);
+        let agent_of_entry = self.grid.agent_of_entry();
         Ok(scratch
             .agent_neighbors
             .iter()
-            .map(|n| self.handles.handle_of(self.agents.slot[n.index as usize]))
+            .map(|n| {
+                let j = agent_of_entry[n.entry as usize] as usize;
+                self.handles.handle_of(self.agents.slot[j])
+            })
             .collect())
     }
 
