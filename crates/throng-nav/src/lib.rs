@@ -17,8 +17,19 @@
 
 #![warn(missing_docs)]
 
+pub mod config;
+pub mod flow_field;
 pub mod goal;
+mod guidance;
 pub mod navigator;
+pub mod roadmap;
+pub mod stall;
+pub mod visibility;
 
+pub use config::NavConfig;
+pub use flow_field::{FlowField, FlowFieldConfig, FlowGrid};
 pub use goal::{direct_velocity, Goal, Navigation, OnArrival};
 pub use navigator::{AgentPlan, NavEvents, Navigator};
+pub use roadmap::{Roadmap, RoadmapConfig, RoadmapField};
+pub use stall::{StallConfig, StallTracker};
+pub use visibility::EdgeIndex;

@@ -1,8 +1,25 @@
 //! [`Navigator`]: each agent's plan (a goal sequence and what to do on arrival), arrival
-//! tracking, and the preferred velocities that follow from them.
+//! tracking, stall detection, and the preferred velocities that follow from them.
+//!
+//! One [`Navigator::update`] per step, before [`World::step`], in slot order:
+//! 1. arrivals: advance goal sequences, remove agents that leave;
+//! 2. guidance: each agent's heading from its [`Navigation`] (straight at the goal, the
+//!    roadmap's next visible waypoint, or the flow field's descent direction), built on
+//!    first use from the world's obstacles and shared by every agent with the same goal
+//!    and radius class;
+//! 3. stalls: agents far from their goal that stopped getting closer are reported in
+//!    [`NavEvents::stalled`] and re-planned (roadmap: the waypoint they were stuck on is
+//!    avoided for a while; flow field: they follow the best nearby cell for a while;
+//!    direct: only with [`NavConfig::help_stalled`], by following the roadmap until the
+//!    goal is in sight);
+//! 4. the preferred velocities are written to the world.
 
+use crate::config::NavConfig;
 use crate::goal::{direct_velocity, Goal, Navigation, OnArrival};
+use crate::guidance::{Guidance, Heading, Steer};
+use crate::stall::StallTracker;
 use throng_core::glam::Vec2;
+use throng_core::math::normalize;
 use throng_core::{AgentHandle, World};
 
 /// Where one agent is going and how.
@@ -42,6 +59,41 @@ struct PlanState {
     current: usize,
     /// Whether the agent has reached its last goal at least once.
     finished: bool,
+    /// Progress towards the current goal.
+    stall: StallTracker,
+    /// Whether the agent has ever stalled.
+    ever_stalled: bool,
+    /// Until when a stalled roadmap or flow-field agent's re-plan lasts, s of simulated time.
+    detour_until: f64,
+    /// The roadmap node a stalled roadmap agent avoids until `detour_until`.
+    avoid: Option<u32>,
+    /// A stalled direct agent follows the roadmap until it sees its goal (only with
+    /// [`NavConfig::help_stalled`]).
+    direct_detour: bool,
+}
+
+impl PlanState {
+    fn new(handle: AgentHandle, plan: AgentPlan) -> Self {
+        PlanState {
+            handle,
+            plan,
+            current: 0,
+            finished: false,
+            stall: StallTracker::new(),
+            ever_stalled: false,
+            detour_until: f64::NEG_INFINITY,
+            avoid: None,
+            direct_detour: false,
+        }
+    }
+
+    /// Forgets progress and detours (a new goal).
+    fn new_goal(&mut self) {
+        self.stall.reset();
+        self.detour_until = f64::NEG_INFINITY;
+        self.avoid = None;
+        self.direct_detour = false;
+    }
 }
 
 /// What happened to agents during one [`Navigator::update`].
@@ -51,27 +103,74 @@ pub struct NavEvents {
     pub finished: Vec<AgentHandle>,
     /// Agents removed from the world because they arrived with [`OnArrival::Remove`].
     pub removed: Vec<AgentHandle>,
+    /// Agents found stalled: far from their goal, they made too little progress during the
+    /// last [`StallConfig::window`](crate::StallConfig::window) seconds. An agent that stays
+    /// stuck is listed again after every further window.
+    pub stalled: Vec<AgentHandle>,
 }
 
 impl NavEvents {
-    /// Empties both lists, keeping their memory.
+    /// Empties every list, keeping their memory.
     pub fn clear(&mut self) {
         self.finished.clear();
         self.removed.clear();
+        self.stalled.clear();
     }
 }
 
-/// The plans of a world's agents.
+/// The plans of a world's agents, and the roadmaps and flow fields they share.
 #[derive(Clone, Debug, Default)]
 pub struct Navigator {
     /// Indexed by handle index; `None` for agents without a plan.
     states: Vec<Option<PlanState>>,
+    config: NavConfig,
+    guidance: Guidance,
+    /// Distinct agents that ever stalled.
+    stalled_total: usize,
+    /// Working memory of the roadmap's waypoint choice.
+    scratch: Vec<(f32, u32)>,
 }
 
 impl Navigator {
-    /// A navigator with no plans.
+    /// A navigator with no plans and the default [`NavConfig`].
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A navigator with no plans and the given settings.
+    pub fn with_config(config: NavConfig) -> Self {
+        Navigator {
+            config,
+            ..Self::default()
+        }
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &NavConfig {
+        &self.config
+    }
+
+    /// Replaces the settings; roadmaps and flow fields are rebuilt when next needed.
+    pub fn set_config(&mut self, config: NavConfig) {
+        self.config = config;
+        self.guidance.clear();
+    }
+
+    /// Number of distinct agents that have stalled at least once (including agents since
+    /// removed).
+    pub fn stalled_count(&self) -> usize {
+        self.stalled_total
+    }
+
+    /// Whether `agent` is stalled now: its last progress window ended without progress and
+    /// it has made none since.
+    pub fn is_stalled(&self, agent: AgentHandle) -> bool {
+        self.state(agent).is_some_and(|s| s.stall.is_stalled())
+    }
+
+    /// Whether `agent` has ever stalled.
+    pub fn ever_stalled(&self, agent: AgentHandle) -> bool {
+        self.state(agent).is_some_and(|s| s.ever_stalled)
     }
 
     /// Gives `agent` a plan (replacing any it had).
@@ -80,12 +179,8 @@ impl Navigator {
         if self.states.len() <= index {
             self.states.resize(index + 1, None);
         }
-        self.states[index] = Some(PlanState {
-            handle: agent,
-            plan,
-            current: 0,
-            finished: false,
-        });
+        self.guidance.note_goals(&plan.goals);
+        self.states[index] = Some(PlanState::new(agent, plan));
     }
 
     /// Forgets the plan of `agent`.
@@ -130,8 +225,15 @@ impl Navigator {
     }
 
     /// Checks arrivals (advancing goal sequences and removing agents that leave), then sets
-    /// every planned agent's preferred velocity. Events are appended to `events`.
+    /// every planned agent's preferred velocity and checks it for stalls. Events are
+    /// appended to `events`.
+    ///
+    /// Roadmaps and flow fields are built from `world.obstacles()` the first time an agent
+    /// needs them, and rebuilt if obstacles have been added since.
     pub fn update(&mut self, world: &mut World, events: &mut NavEvents) {
+        self.guidance.sync(world.obstacles());
+        let now = world.time();
+        let config = self.config;
         for slot in 0..self.states.len() {
             let Some(state) = self.states[slot].as_mut() else {
                 continue;
@@ -147,6 +249,7 @@ impl Navigator {
                 continue;
             };
             if goal.reached(position, state.plan.goal_radius) {
+                let before = state.current;
                 if state.current < last {
                     state.current += 1;
                 } else {
@@ -166,17 +269,105 @@ impl Navigator {
                         }
                     }
                 }
-            }
-            let target = state.plan.goals[state.current].target();
-            let v = match state.plan.navigation {
-                // Roadmap and flow field guidance are added by their own modules; until a
-                // plan has one, the agent walks straight.
-                Navigation::Direct | Navigation::Roadmap | Navigation::FlowField => {
-                    direct_velocity(position, target, state.plan.pref_speed)
+                if state.current != before {
+                    state.new_goal();
                 }
+            }
+            let goal = state.plan.goals[state.current];
+            let speed = state.plan.pref_speed;
+            let direct = direct_velocity(position, goal.target(), speed);
+            let straight = position.distance(goal.nearest_point(position));
+            let radius = world.agent_params(state.handle).map_or(0.0, |p| p.radius);
+            let (class, class_radius) = config.radius_class(radius);
+            let detouring = now < state.detour_until;
+            let steer = match state.plan.navigation {
+                Navigation::Direct if state.direct_detour => {
+                    let s = self.guidance.roadmap(
+                        world.obstacles(),
+                        &config,
+                        class,
+                        class_radius,
+                        &goal,
+                        position,
+                        None,
+                        &mut self.scratch,
+                    );
+                    // The detour ends when the goal is in sight (or no roadmap helps).
+                    if s.is_none_or(|s| s.node.is_none()) {
+                        state.direct_detour = false;
+                        state.stall.restart();
+                    }
+                    s.filter(|s| s.node.is_some())
+                }
+                Navigation::Direct => None,
+                Navigation::Roadmap => self.guidance.roadmap(
+                    world.obstacles(),
+                    &config,
+                    class,
+                    class_radius,
+                    &goal,
+                    position,
+                    if detouring { state.avoid } else { None },
+                    &mut self.scratch,
+                ),
+                Navigation::FlowField => self.guidance.flow(
+                    world,
+                    &config,
+                    class,
+                    class_radius,
+                    &goal,
+                    position,
+                    detouring,
+                ),
             };
+            // Direct navigation (and any guidance that finds nothing) is RVO2's examples',
+            // bit for bit.
+            let (v, remaining) = match steer {
+                None => (direct, straight),
+                Some(Steer {
+                    heading, remaining, ..
+                }) => (heading_velocity(heading, position, speed), remaining),
+            };
+            let far = straight > config.stall.far_factor * state.plan.goal_radius.max(radius);
+            if state
+                .stall
+                .observe(&config.stall, now, remaining, far, speed)
+            {
+                events.stalled.push(state.handle);
+                if !state.ever_stalled {
+                    state.ever_stalled = true;
+                    self.stalled_total += 1;
+                }
+                match state.plan.navigation {
+                    Navigation::Roadmap => {
+                        state.avoid = steer.and_then(|s| s.node);
+                        state.detour_until = now + f64::from(config.stall.detour_time);
+                        state.stall.restart();
+                    }
+                    Navigation::FlowField => {
+                        state.detour_until = now + f64::from(config.stall.detour_time);
+                        state.stall.restart();
+                    }
+                    Navigation::Direct => {
+                        if config.help_stalled && !state.direct_detour {
+                            state.direct_detour = true;
+                            state.stall.restart();
+                        }
+                    }
+                }
+            }
             let _ = world.set_pref_velocity(state.handle, v);
         }
+    }
+}
+
+/// The preferred velocity for `heading` from `p` at `speed` (m/s).
+fn heading_velocity(heading: Heading, p: Vec2, speed: f32) -> Vec2 {
+    match heading {
+        Heading::Goal(q) => direct_velocity(p, q, speed),
+        Heading::Toward(q) if q != p => normalize(q - p) * speed,
+        Heading::Toward(_) => Vec2::ZERO,
+        Heading::Along(d) => d * speed,
     }
 }
 
