@@ -7,14 +7,15 @@ use throng::core::StepParams;
 
 /// Every position of the Circle example, bit patterns, over `steps` steps on `threads`
 /// threads, with the parallel path forced on (the world is below the serial threshold).
-fn circle_bits(threads: usize, steps: usize) -> Vec<u32> {
+fn circle_bits(threads: usize, steps: usize, rvo2_compatible: bool) -> Vec<u32> {
     let r = reference("circle");
     let mut scene = circle_scene(&r.steps[&0]);
     scene
         .world
         .set_step_params(StepParams {
-            time_step: 0.25,
             serial_below: 0,
+            rvo2_compatible,
+            ..*scene.world.step_params()
         })
         .unwrap();
     let pool = rayon::ThreadPoolBuilder::new()
@@ -37,12 +38,20 @@ fn circle_bits(threads: usize, steps: usize) -> Vec<u32> {
 
 #[test]
 fn circle_is_bitwise_identical_on_1_2_and_4_threads_and_across_runs() {
-    let steps = 600;
-    let one = circle_bits(1, steps);
-    assert_eq!(one.len(), steps * 250 * 2);
-    assert!(one == circle_bits(2, steps), "2 threads differ from 1");
-    assert!(one == circle_bits(4, steps), "4 threads differ from 1");
-    assert!(one == circle_bits(1, steps), "a second run differs");
+    for rvo2 in [true, false] {
+        let steps = 600;
+        let one = circle_bits(1, steps, rvo2);
+        assert_eq!(one.len(), steps * 250 * 2);
+        assert!(
+            one == circle_bits(2, steps, rvo2),
+            "2 threads differ from 1"
+        );
+        assert!(
+            one == circle_bits(4, steps, rvo2),
+            "4 threads differ from 1"
+        );
+        assert!(one == circle_bits(1, steps, rvo2), "a second run differs");
+    }
 }
 
 #[test]
@@ -53,8 +62,8 @@ fn serial_and_parallel_paths_agree() {
     parallel
         .world
         .set_step_params(StepParams {
-            time_step: 0.25,
             serial_below: 0,
+            ..*parallel.world.step_params()
         })
         .unwrap();
     for _ in 0..300 {

@@ -113,11 +113,7 @@ pub fn circle_params() -> AgentParams {
 
 /// RVO2's Circle example from the recorded initial positions.
 pub fn circle_scene(initial: &[Sample]) -> Scene {
-    let mut world = World::new(StepParams {
-        time_step: 0.25,
-        ..StepParams::default()
-    })
-    .unwrap();
+    let mut world = World::new(StepParams::rvo2(0.25)).unwrap();
     world.set_agent_defaults(circle_params()).unwrap();
     let agents: Vec<_> = initial
         .iter()
@@ -158,11 +154,7 @@ pub fn blocks_obstacles() -> Vec<Vec<Vec2>> {
 
 /// RVO2's Blocks example (without its random perturbation) from recorded initial positions.
 pub fn blocks_scene(initial: &[Sample]) -> Scene {
-    let mut world = World::new(StepParams {
-        time_step: 0.25,
-        ..StepParams::default()
-    })
-    .unwrap();
+    let mut world = World::new(StepParams::rvo2(0.25)).unwrap();
     world
         .set_agent_defaults(AgentParams {
             radius: 2.0,

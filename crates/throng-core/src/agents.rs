@@ -33,6 +33,14 @@ pub struct AgentColumns {
     pub seq: Vec<u32>,
     /// Handle slot of each agent.
     pub slot: Vec<u32>,
+    /// Avoidance priority (Throng mode): of two agents, the one with the higher priority
+    /// takes the smaller share of the avoidance. Default 1.
+    pub priority: Vec<f32>,
+    /// Avoidance layers the agent belongs to (a bit set). Default 1.
+    pub layer: Vec<u32>,
+    /// Layers the agent avoids: it ignores agents whose layers do not meet this mask.
+    /// Default all.
+    pub avoid_mask: Vec<u32>,
 }
 
 impl AgentColumns {
@@ -59,6 +67,9 @@ impl AgentColumns {
         self.time_horizon_obst.push(params.time_horizon_obst);
         self.seq.push(seq);
         self.slot.push(slot);
+        self.priority.push(1.0);
+        self.layer.push(1);
+        self.avoid_mask.push(u32::MAX);
         self.len() - 1
     }
 
@@ -76,6 +87,9 @@ impl AgentColumns {
         self.time_horizon_obst.swap_remove(i);
         self.seq.swap_remove(i);
         self.slot.swap_remove(i);
+        self.priority.swap_remove(i);
+        self.layer.swap_remove(i);
+        self.avoid_mask.swap_remove(i);
         (i < self.len()).then(|| self.slot[i])
     }
 

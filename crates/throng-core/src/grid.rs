@@ -26,6 +26,15 @@ pub struct GridEntry {
     pub order: u32,
 }
 
+/// What neighbour queries and half-planes read less often: priority and layers.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EntryExtra {
+    /// Avoidance priority.
+    pub priority: f32,
+    /// Avoidance layers (bit set).
+    pub layer: u32,
+}
+
 /// An agent neighbour found by a query.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct AgentNeighbor {
@@ -64,6 +73,9 @@ pub struct Grid {
     entries: Vec<GridEntry>,
     /// Column index of the agent of each entry.
     agent_of_entry: Vec<u32>,
+    extra: Vec<EntryExtra>,
+    /// Whether any agent uses layers other than the default (all in layer 1, avoiding all).
+    uses_layers: bool,
     cell_of: Vec<u32>,
 }
 
@@ -91,6 +103,17 @@ impl Grid {
     /// The column index of the agent of each entry.
     pub fn agent_of_entry(&self) -> &[u32] {
         &self.agent_of_entry
+    }
+
+    /// Entries in cell order, for in-place position updates by the separation stage (the
+    /// cell assignment is not updated: queries after such updates need a margin).
+    pub(crate) fn entries_mut(&mut self) -> &mut [GridEntry] {
+        &mut self.entries
+    }
+
+    /// Priority and layers of each entry.
+    pub fn extra(&self) -> &[EntryExtra] {
+        &self.extra
     }
 
     #[inline(always)]
@@ -161,18 +184,26 @@ impl Grid {
         self.entries.resize(n, GridEntry::default());
         self.agent_of_entry.clear();
         self.agent_of_entry.resize(n, 0);
+        self.extra.clear();
+        self.extra.resize(n, EntryExtra::default());
+        self.uses_layers = agents.layer.iter().any(|&l| l != 1)
+            || agents.avoid_mask.iter().any(|&m| m != u32::MAX);
         // Stable placement: within a cell, entries keep column order. `cell_start[c]` is
         // used as the running insertion point and restored afterwards.
-        for i in 0..n {
+        for (i, &position) in positions.iter().enumerate() {
             let c = self.cell_of[i] as usize;
             let at = self.cell_start[c] as usize;
             self.entries[at] = GridEntry {
-                position: positions[i],
+                position,
                 velocity: agents.velocity[i],
                 radius: agents.radius[i],
                 order: agents.seq[i],
             };
             self.agent_of_entry[at] = i as u32;
+            self.extra[at] = EntryExtra {
+                priority: agents.priority[i],
+                layer: agents.layer[i],
+            };
             self.cell_start[c] += 1;
         }
         for c in (1..=cells).rev() {
@@ -186,9 +217,33 @@ impl Grid {
     ///
     /// The result does not depend on the order in which entries are visited, since the
     /// ordering key is total: it is exactly the `k` smallest keys within range.
-    pub fn k_nearest(&self, me: u32, k: usize, range_sq: f32, out: &mut Vec<AgentNeighbor>) {
+    ///
+    /// Only agents whose layers meet `mask` are considered.
+    pub fn k_nearest(
+        &self,
+        me: u32,
+        k: usize,
+        range_sq: f32,
+        mask: u32,
+        out: &mut Vec<AgentNeighbor>,
+    ) {
+        if self.uses_layers {
+            self.k_nearest_in::<true>(me, k, range_sq, mask, out)
+        } else {
+            self.k_nearest_in::<false>(me, k, range_sq, mask, out)
+        }
+    }
+
+    fn k_nearest_in<const LAYERS: bool>(
+        &self,
+        me: u32,
+        k: usize,
+        range_sq: f32,
+        mask: u32,
+        out: &mut Vec<AgentNeighbor>,
+    ) {
         out.clear();
-        if k == 0 || self.entries.is_empty() || !(range_sq > 0.0) {
+        if k == 0 || self.entries.is_empty() || range_sq.is_nan() || range_sq <= 0.0 {
             return;
         }
         let position = self.entries[me as usize].position;
@@ -203,7 +258,7 @@ impl Grid {
         let (ay0, ay1) = ((cy - 1).max(0), (cy + 1).min(self.rows - 1));
         for y in [cy, cy - 1, cy + 1] {
             if (ay0..=ay1).contains(&y) {
-                self.collect(y, ax0, ax1, position, me, k, &mut limit, out);
+                self.collect::<LAYERS>(y, ax0, ax1, position, me, mask, k, &mut limit, out);
             }
         }
         // Then rows outwards from the agent's, each over the columns the search circle
@@ -234,13 +289,33 @@ impl Grid {
                 );
                 if (ay0..=ay1).contains(&y) {
                     if x0 < ax0 {
-                        self.collect(y, x0, ax0 - 1, position, me, k, &mut limit, out);
+                        self.collect::<LAYERS>(
+                            y,
+                            x0,
+                            ax0 - 1,
+                            position,
+                            me,
+                            mask,
+                            k,
+                            &mut limit,
+                            out,
+                        );
                     }
                     if x1 > ax1 {
-                        self.collect(y, ax1 + 1, x1, position, me, k, &mut limit, out);
+                        self.collect::<LAYERS>(
+                            y,
+                            ax1 + 1,
+                            x1,
+                            position,
+                            me,
+                            mask,
+                            k,
+                            &mut limit,
+                            out,
+                        );
                     }
                 } else {
-                    self.collect(y, x0, x1, position, me, k, &mut limit, out);
+                    self.collect::<LAYERS>(y, x0, x1, position, me, mask, k, &mut limit, out);
                 }
             }
             // Rows farther out are farther away: stop at the first pair out of reach.
@@ -251,18 +326,50 @@ impl Grid {
         }
     }
 
+    /// Calls `f(entry, distance²)` for every other entry closer to entry `me` than
+    /// `radius` (m), in cell order.
+    pub fn for_each_within(&self, me: u32, radius: f32, mut f: impl FnMut(u32, f32)) {
+        if self.entries.is_empty() {
+            return;
+        }
+        let position = self.entries[me as usize].position;
+        let reach = radius * (1.0 + 1e-5);
+        let (x0, x1) = (
+            self.col_of(position.x - reach),
+            self.col_of(position.x + reach),
+        );
+        let (y0, y1) = (
+            self.row_of(position.y - reach),
+            self.row_of(position.y + reach),
+        );
+        let radius_sq = radius * radius;
+        for y in y0..=y1 {
+            let row = (y * self.cols) as usize;
+            let start = self.cell_start[row + x0 as usize] as usize;
+            let end = self.cell_start[row + x1 as usize + 1] as usize;
+            for (e, entry) in self.entries[start..end].iter().enumerate() {
+                let d = abs_sq(position - entry.position);
+                let entry = (start + e) as u32;
+                if d < radius_sq && entry != me {
+                    f(entry, d);
+                }
+            }
+        }
+    }
+
     /// Offers every entry of cells `x0..=x1` of row `y` (one contiguous run) to the sorted
     /// list `out` of at most `k` neighbours; `limit` is the key an entry must be below
     /// (the range while the list is not full, then its last key).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn collect(
+    fn collect<const LAYERS: bool>(
         &self,
         y: i32,
         x0: i32,
         x1: i32,
         position: Vec2,
         me: u32,
+        mask: u32,
         k: usize,
         limit: &mut u64,
         out: &mut Vec<AgentNeighbor>,
@@ -276,7 +383,7 @@ impl Grid {
                 continue;
             }
             let entry = (start + e) as u32;
-            if entry == me {
+            if entry == me || (LAYERS && self.extra[entry as usize].layer & mask == 0) {
                 continue;
             }
             let cand = AgentNeighbor { key, entry };
@@ -330,7 +437,7 @@ mod tests {
         let mut out = Vec::new();
         for e in 0..points.len() as u32 {
             let i = grid.agent_of_entry()[e as usize] as usize;
-            grid.k_nearest(e, k, range * range, &mut out);
+            grid.k_nearest(e, k, range * range, u32::MAX, &mut out);
             let got: Vec<u32> = out
                 .iter()
                 .map(|n| grid.agent_of_entry()[n.entry as usize])

@@ -45,6 +45,7 @@ pub mod obstacles;
 pub mod orca;
 pub mod params;
 pub mod pipeline;
+pub mod separation;
 pub mod world;
 
 pub use glam;

@@ -356,6 +356,25 @@ impl ObstacleSet {
             .sqrt()
     }
 
+    /// Distance from `p` to the nearest obstacle edge if one lies within `range`, m;
+    /// infinite otherwise. Uses the spatial index.
+    pub fn distance_to_edges_near(&self, p: Vec2, range: f32) -> f32 {
+        let Some(bvh) = &self.bvh else {
+            return f32::INFINITY;
+        };
+        let query = Aabb::new(p - Vec2::splat(range), p + Vec2::splat(range));
+        let mut best = f32::INFINITY;
+        for leaf in bvh.intersect_aabb(&query) {
+            let v = &self.vertices[leaf as usize];
+            best = best.min(segment_distance_sq(
+                p,
+                v.point,
+                self.vertices[v.next as usize].point,
+            ));
+        }
+        best.sqrt()
+    }
+
     /// Collects the obstacle neighbours of an agent at `position` with squared range
     /// `range_sq`, RVO2's rule: every edge that has the agent strictly on its right and lies
     /// closer than the range, ordered by (squared distance, vertex index).

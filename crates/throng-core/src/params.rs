@@ -102,6 +102,18 @@ pub struct StepParams {
     /// spreading a tiny step over threads costs more than it saves. Results are identical
     /// either way. Default 1024.
     pub serial_below: usize,
+    /// Turns every Throng improvement off and keeps RVO2's exact behaviour (bit for bit, in
+    /// f32 with RVO2's order of operations). Off by default: Throng then breaks symmetric
+    /// deadlocks with a small bias for passing on the right, separates agents that still
+    /// overlap after the velocity step (never into obstacles), and honours priorities.
+    pub rvo2_compatible: bool,
+    /// Throng mode only: how strongly an agent whose preferred velocity is blocked by other
+    /// agents leans to its right, as the ratio of the sideways to the forward component
+    /// (0.1 ≈ 6°). Deterministic: the same situation always leans the same way.
+    pub right_bias: f32,
+    /// Throng mode only: the most Gauss–Seidel sweeps of overlap separation after each
+    /// step (0 turns it off); sweeps stop early once no overlap is left. Default 50.
+    pub separation_passes: u32,
 }
 
 impl Default for StepParams {
@@ -109,14 +121,27 @@ impl Default for StepParams {
         StepParams {
             time_step: 0.25,
             serial_below: 1024,
+            rvo2_compatible: false,
+            right_bias: 0.1,
+            separation_passes: 50,
         }
     }
 }
 
 impl StepParams {
+    /// RVO2's exact behaviour with time step `time_step`, s.
+    pub fn rvo2(time_step: f32) -> Self {
+        StepParams {
+            time_step,
+            rvo2_compatible: true,
+            ..StepParams::default()
+        }
+    }
+
     /// Checks every field against its permitted range.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check("time_step", self.time_step, true)
+        check("time_step", self.time_step, true)?;
+        check("right_bias", self.right_bias, false)
     }
 }
 

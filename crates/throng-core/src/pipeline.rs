@@ -11,6 +11,7 @@ use crate::math::Line;
 use crate::obstacles::ObstacleSet;
 use crate::orca::{agent_line, obstacle_lines, AgentState, OtherAgent};
 use crate::params::StepParams;
+pub use crate::separation::{separate_overlaps, SeparationScratch};
 use glam::Vec2;
 use rayon::prelude::*;
 use std::cell::RefCell;
@@ -37,6 +38,18 @@ thread_local! {
 /// balance two or more threads.
 const CHUNK: usize = 256;
 
+/// The share of the avoidance an agent of priority `mine` takes on against one of priority
+/// `theirs`: `theirs / (mine + theirs)`, one half between equals (RVO2's reciprocity).
+#[inline(always)]
+pub fn responsibility(mine: f32, theirs: f32) -> f32 {
+    let total = mine + theirs;
+    if total > 0.0 {
+        theirs / total
+    } else {
+        0.5
+    }
+}
+
 /// Stage 1: rebuilds the neighbour grid from the current positions.
 pub fn rebuild_index(agents: &AgentColumns, grid: &mut Grid) {
     let widest = agents.neighbor_dist.iter().fold(0.0f32, |m, d| m.max(*d));
@@ -57,7 +70,13 @@ pub fn find_neighbors(
     obstacles.neighbors(position, range * range, &mut scratch.obstacle_neighbors);
     let k = agents.max_neighbors[i] as usize;
     let dist = agents.neighbor_dist[i];
-    grid.k_nearest(e as u32, k, dist * dist, &mut scratch.agent_neighbors);
+    grid.k_nearest(
+        e as u32,
+        k,
+        dist * dist,
+        agents.avoid_mask[i],
+        &mut scratch.agent_neighbors,
+    );
 }
 
 /// Builds the ORCA lines of the agent at grid entry `e` from the neighbours in `scratch`
@@ -89,6 +108,8 @@ pub fn solve_agent(
     let num_obst_lines = scratch.lines.len();
     let inv_time_horizon = 1.0 / agents.time_horizon[i];
     let inv_time_step = 1.0 / params.time_step;
+    let extra = grid.extra();
+    let my_priority = agents.priority[i];
     for n in &scratch.agent_neighbors {
         let o = &entries[n.entry as usize];
         let other = OtherAgent {
@@ -96,19 +117,35 @@ pub fn solve_agent(
             velocity: o.velocity,
             radius: o.radius,
         };
+        let share = if params.rvo2_compatible {
+            0.5
+        } else {
+            responsibility(my_priority, extra[n.entry as usize].priority)
+        };
         scratch.lines.push(agent_line(
             &me,
             &other,
             inv_time_horizon,
             inv_time_step,
-            0.5,
+            share,
         ));
+    }
+    let mut pref = agents.pref_velocity[i];
+    if !params.rvo2_compatible
+        && params.right_bias > 0.0
+        && scratch.lines[num_obst_lines..]
+            .iter()
+            .any(|l| l.violation(pref) > 0.0)
+    {
+        // Blocked by another agent: lean to the right. Two agents in a perfectly symmetric
+        // encounter then both keep right and pass instead of stopping face to face.
+        pref += params.right_bias * Vec2::new(pref.y, -pref.x);
     }
     solve_velocity(
         &scratch.lines,
         num_obst_lines,
         agents.max_speed[i],
-        agents.pref_velocity[i],
+        pref,
         &mut scratch.projected,
     )
 }
@@ -156,15 +193,20 @@ pub fn integrate(agents: &mut AgentColumns, grid: &Grid, new_velocity: &[Vec2], 
     }
 }
 
-/// One whole step: the three stages in order.
+/// One whole step: the stages in order. In Throng mode, overlap separation follows the
+/// integration.
 pub fn step(
     agents: &mut AgentColumns,
     obstacles: &ObstacleSet,
     grid: &mut Grid,
     params: &StepParams,
     new_velocity: &mut Vec<Vec2>,
+    separation: &mut SeparationScratch,
 ) {
     rebuild_index(agents, grid);
     compute_velocities(agents, obstacles, grid, params, new_velocity);
     integrate(agents, grid, new_velocity, params.time_step);
+    if !params.rvo2_compatible {
+        separate_overlaps(agents, obstacles, grid, params, separation);
+    }
 }

@@ -6,7 +6,7 @@ use crate::grid::Grid;
 use crate::handle::{AgentHandle, HandleMap, NoSuchAgent};
 use crate::obstacles::{ObstacleError, ObstacleKind, ObstacleSet};
 use crate::params::{AgentParams, ParamError, StepParams};
-use crate::pipeline::{self, Scratch};
+use crate::pipeline::{self, Scratch, SeparationScratch};
 use glam::Vec2;
 use std::fmt;
 
@@ -71,6 +71,7 @@ pub struct World {
     obstacles: ObstacleSet,
     grid: Grid,
     new_velocity: Vec<Vec2>,
+    separation: SeparationScratch,
     next_seq: u32,
     steps: u64,
 }
@@ -93,6 +94,7 @@ impl World {
             obstacles: ObstacleSet::new(),
             grid: Grid::new(),
             new_velocity: Vec::new(),
+            separation: SeparationScratch::default(),
             next_seq: 0,
             steps: 0,
         })
@@ -252,6 +254,48 @@ impl World {
         Ok(())
     }
 
+    /// The avoidance priority of an agent (default 1).
+    pub fn priority(&self, handle: AgentHandle) -> Result<f32, NoSuchAgent> {
+        Ok(self.agents.priority[self.handles.get(handle)?])
+    }
+
+    /// Sets how much of the avoidance an agent takes on, in Throng mode: against another
+    /// agent its share is `theirs / (mine + theirs)`, so a priority agent yields less (an
+    /// agent of priority 0 yields entirely, unless the other is 0 too). Default 1.
+    pub fn set_priority(&mut self, handle: AgentHandle, priority: f32) -> Result<(), AgentError> {
+        if !(priority.is_finite() && priority >= 0.0) {
+            return Err(AgentError::Param(ParamError {
+                field: "priority",
+                value: priority,
+                expected: "finite and >= 0",
+            }));
+        }
+        let i = self.handles.get(handle)?;
+        self.agents.priority[i] = priority;
+        Ok(())
+    }
+
+    /// The avoidance layers of an agent and the layers it avoids.
+    pub fn layers(&self, handle: AgentHandle) -> Result<(u32, u32), NoSuchAgent> {
+        let i = self.handles.get(handle)?;
+        Ok((self.agents.layer[i], self.agents.avoid_mask[i]))
+    }
+
+    /// Puts an agent in the avoidance layers `layer` (a bit set) and makes it avoid only
+    /// agents in a layer of `avoid_mask`. Default: layer 1, avoiding every layer. Layers
+    /// apply in both modes (RVO2 has none; with the defaults nothing changes).
+    pub fn set_layers(
+        &mut self,
+        handle: AgentHandle,
+        layer: u32,
+        avoid_mask: u32,
+    ) -> Result<(), NoSuchAgent> {
+        let i = self.handles.get(handle)?;
+        self.agents.layer[i] = layer;
+        self.agents.avoid_mask[i] = avoid_mask;
+        Ok(())
+    }
+
     /// Handles of all agents, in the order of [`World::positions`].
     pub fn handles(&self) -> impl ExactSizeIterator<Item = AgentHandle> + '_ {
         self.agents.slot.iter().map(|&s| self.handles.handle_of(s))
@@ -314,6 +358,7 @@ impl World {
             &mut self.grid,
             &self.params,
             &mut self.new_velocity,
+            &mut self.separation,
         );
         self.steps += 1;
     }
