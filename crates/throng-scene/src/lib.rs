@@ -1,0 +1,173 @@
+//! Throng's scene files: a crowd, its obstacles and its goals described in TOML or JSON
+//! (or imported from a SteerSuite test case), checked with errors that name the file, the
+//! line and the field, and turned into a [`World`](throng_core::World) ready to step.
+//!
+//! ```
+//! use std::path::Path;
+//! use throng_scene::{parse_str, Format, Goal};
+//!
+//! let text = r#"
+//! [simulation]
+//! time_step = 0.25
+//!
+//! [defaults]
+//! radius = 1.5
+//! pref_speed = 1.0
+//!
+//! [[agents]]
+//! position = [200.0, 0.0]
+//! goal = [-200.0, 0.0]
+//!
+//! [[groups]]
+//! kind = "circle"
+//! center = [0.0, 0.0]
+//! radius = 100.0
+//! count = 8
+//! "#;
+//! let scene = parse_str(text, Format::Toml, Path::new("example.toml"))?;
+//! assert_eq!(scene.name, "example");
+//! assert_eq!(scene.agents.len(), 9);
+//! // Circle agents head for the antipode.
+//! assert_eq!(scene.agents[1].position, throng_core::glam::Vec2::new(100.0, 0.0));
+//! assert_eq!(scene.agents[1].plan.goals, [Goal::Point(throng_core::glam::Vec2::new(-100.0, 0.0))]);
+//!
+//! let (mut world, handles, mut navigator) = scene.build_world()?;
+//! let mut events = Default::default();
+//! navigator.update(&mut world, &mut events);
+//! world.step();
+//! assert_eq!(handles.len(), 9);
+//!
+//! // Mistakes are reported with the file, the line and the field.
+//! let err = parse_str("[defaults]\nradus = 2\n", Format::Toml, Path::new("bad.toml"))
+//!     .unwrap_err();
+//! assert_eq!(
+//!     err.to_string(),
+//!     "bad.toml:2:1: defaults.radus: unknown field `radus` in defaults, did you mean `radius`?"
+//! );
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! # The format
+//!
+//! All lengths are in metres, times in seconds, speeds in m/s. JSON files (`.json`) use the
+//! same schema as TOML files (`.toml`); `.xml` files are SteerSuite test cases (see
+//! [`steersuite`]). Unknown keys are errors.
+//!
+//! - `[simulation]`: `time_step` (s, default 0.25), `max_steps` (default 20 000),
+//!   `stop = "all_arrived" | "max_steps"` (default `all_arrived`), `seed` (default 0, for
+//!   random placement), `allow_overlap` (default false: agents may not start overlapping each
+//!   other or an obstacle's edge), `rvo2_compatible` (default false, read by the runner).
+//! - `[defaults]`: the agent fields `radius` (1.5), `max_speed` (2), `pref_speed` (1),
+//!   `neighbor_dist` (15), `max_neighbors` (10), `time_horizon` (10), `time_horizon_obst`
+//!   (10), `goal_radius` (the agent's radius: a point goal is reached within it),
+//!   `navigation = "direct" | "roadmap" | "flow_field"` (direct), `on_arrival = "stop" |
+//!   "next" | "remove"` (stop). The built-in values are RVO2's Circle example's.
+//! - `[[agents]]`: `position = [x, y]` and `goal` (one goal) or `goals` (visited in order;
+//!   `goals = []` stands still), plus any agent field. A goal is `[x, y]`,
+//!   `{ circle = { center = [x, y], radius = r } }` or `{ rect = { min = [x, y], max = [x, y] } }`.
+//! - `[[groups]]`, by `kind` (the agents' radius is `agent_radius` here, since `radius` is
+//!   the circle's; every other agent field keeps its name):
+//!   - `"circle"`: `center`, `radius`, `count`; agent k at angle `(k·2π)/count` (f32), heading
+//!     for the antipode unless `goal`/`goals`/`goal_offset` is given.
+//!   - `"grid"`: `origin` (lower-left agent), `columns`, `rows`, `spacing`, optional `jitter`
+//!     (each axis moved uniformly by up to this much, from the seed); agents row by row from
+//!     the bottom. Goals: `goal`/`goals` for all, `goal_offset = [dx, dy]` added to each
+//!     start, or `mirror_goal = true` with `center`: each start reflected through it.
+//!   - `"random"`: `min`, `max`, `count`: uniformly random in the rectangle from the seed,
+//!     refusing spots that overlap earlier agents (unless `allow_overlap`) or obstacles, with
+//!     at most 1000 tries per agent; goals as for grids.
+//! - `[[obstacles]]`: `vertices = [[x, y], …]` (at least 3, no crossing edges) and
+//!   `kind = "solid"` (default; counter-clockwise, agents outside) or `"boundary"`
+//!   (clockwise, agents inside). The winding is checked, never silently flipped.
+//! - `[[spawners]]`: `region` (a circle or rect goal form), `rate` (agents/s), `count`,
+//!   `start_time` (s, default 0), `goal`/`goals`, and agent fields.
+//!
+//! Agents get ids 0, 1, 2, … in file order: `[[agents]]` first, then each group in order.
+//! Preferred velocities, arrival and removal are the [`Navigator`](throng_nav::Navigator)'s
+//! business: a scene only fills in each agent's [`AgentPlan`].
+
+#![warn(missing_docs)]
+
+mod error;
+mod generators;
+mod locate;
+mod parse;
+mod resolve;
+mod rng;
+mod scene;
+mod schema;
+mod spatial;
+pub mod steersuite;
+mod validate;
+mod world;
+
+pub use error::SceneError;
+pub use scene::{AgentSpec, GroupSummary, ObstacleSpec, Scene, Simulation, SpawnerSpec, Stop};
+pub use throng_core::{AgentParams, ObstacleKind};
+pub use throng_nav::{AgentPlan, Goal, Navigation, OnArrival};
+
+use std::path::Path;
+
+/// The syntax of a scene file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// Throng's scene schema in TOML (`.toml`).
+    Toml,
+    /// Throng's scene schema in JSON (`.json`).
+    Json,
+    /// A SteerSuite (SteerBench) test case (`.xml`).
+    SteerSuiteXml,
+}
+
+impl Format {
+    /// The format a file's extension names (case-insensitive), if any.
+    pub fn from_path(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "toml" => Some(Format::Toml),
+            "json" => Some(Format::Json),
+            "xml" => Some(Format::SteerSuiteXml),
+            _ => None,
+        }
+    }
+}
+
+/// Reads, parses and validates the scene at `path`; the format follows the extension
+/// (`.toml`, `.json`, `.xml`).
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let format = Format::from_path(path).ok_or_else(|| {
+        let ext = path
+            .extension()
+            .map(|e| format!("`.{}`", e.to_string_lossy()))
+            .unwrap_or_else(|| "no extension".into());
+        SceneError::new(
+            path,
+            format!("cannot tell the scene format from {ext}: use .toml, .json or .xml"),
+        )
+    })?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| SceneError::new(path, format!("cannot read the scene file: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(&e.as_bytes()[..offset]).into_owned();
+        let (line, column) = locate::line_col(&text, offset);
+        SceneError::new(path, "the file is not valid UTF-8 text").at(line, column)
+    })?;
+    parse_str(&text, format, path)
+}
+
+/// Parses and validates a scene from `text`. `origin` names it in errors and gives the
+/// scene its name (the file stem) and [`Scene::source`]; it is not read.
+pub fn parse_str(text: &str, format: Format, origin: &Path) -> Result<Scene, SceneError> {
+    match format {
+        Format::Toml => {
+            let (raw, src) = parse::toml(origin, text)?;
+            resolve::resolve(raw, &src, origin)
+        }
+        Format::Json => {
+            let (raw, src) = parse::json(origin, text)?;
+            resolve::resolve(raw, &src, origin)
+        }
+        Format::SteerSuiteXml => steersuite::parse(text, origin),
+    }
+}

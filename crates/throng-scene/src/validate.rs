@@ -1,0 +1,345 @@
+//! Checks shared by every scene format: numeric ranges, obstacle polygons, and start
+//! positions (inside obstacles, overlapping each other).
+
+use crate::scene::ObstacleSpec;
+use crate::spatial::{Contact, DiscHash, ObstacleIndex};
+use throng_core::glam::Vec2;
+use throng_core::obstacles::validate_polygon;
+use throng_core::{ObstacleError, ObstacleKind};
+use throng_nav::Goal;
+
+/// Most agents a scene may hold at the start (and most a spawner may add): beyond this a
+/// typo such as `count = 4000000000` would exhaust memory instead of giving an error.
+pub(crate) const MAX_AGENTS: u64 = 10_000_000;
+
+/// A number for a message: at most three decimals, without trailing zeros.
+pub(crate) fn num(v: f32) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let s = format!("{v:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+/// A point for a message: `(x, y)`.
+pub(crate) fn point(p: Vec2) -> String {
+    format!("({}, {})", num(p.x), num(p.y))
+}
+
+/// `Err(message)` unless `v` is finite and > 0.
+pub(crate) fn positive(v: f32) -> Result<(), String> {
+    if !v.is_finite() {
+        Err(format!("must be a finite number, got {v}"))
+    } else if v <= 0.0 {
+        Err(format!("must be > 0, got {v}"))
+    } else {
+        Ok(())
+    }
+}
+
+/// `Err(message)` unless `v` is finite and ≥ 0.
+pub(crate) fn non_negative(v: f32) -> Result<(), String> {
+    if !v.is_finite() {
+        Err(format!("must be a finite number, got {v}"))
+    } else if v < 0.0 {
+        Err(format!("must be >= 0, got {v}"))
+    } else {
+        Ok(())
+    }
+}
+
+/// `Err(message)` unless both coordinates are finite.
+pub(crate) fn finite_point(p: Vec2) -> Result<(), String> {
+    if p.is_finite() {
+        Ok(())
+    } else {
+        Err(format!(
+            "must be a point of finite numbers, got [{}, {}]",
+            p.x, p.y
+        ))
+    }
+}
+
+/// Checks one goal; the error names the offending part (`""`, `"circle.radius"`, …) and
+/// what is wrong.
+pub(crate) fn check_goal(goal: &Goal) -> Result<(), (&'static str, String)> {
+    match *goal {
+        Goal::Point(p) => finite_point(p).map_err(|m| ("", m)),
+        Goal::Circle { center, radius } => {
+            finite_point(center).map_err(|m| ("circle.center", m))?;
+            positive(radius).map_err(|m| ("circle.radius", m))
+        }
+        Goal::Rect { min, max } => {
+            finite_point(min).map_err(|m| ("rect.min", m))?;
+            finite_point(max).map_err(|m| ("rect.max", m))?;
+            if min.x < max.x && min.y < max.y {
+                Ok(())
+            } else {
+                Err((
+                    "rect",
+                    format!(
+                        "min [{}, {}] must be below and to the left of max [{}, {}]",
+                        min.x, min.y, max.x, max.y
+                    ),
+                ))
+            }
+        }
+    }
+}
+
+/// Checks a polygon for use as an obstacle of `kind`, in words a scene author can act on.
+pub(crate) fn check_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(), String> {
+    if vertices.len() < 3 {
+        return Err(format!(
+            "an obstacle needs at least 3 vertices, got {}",
+            vertices.len()
+        ));
+    }
+    validate_polygon(vertices, kind).map_err(|e| match e {
+        ObstacleError::WrongWinding { expected, got } => {
+            let fix = match kind {
+                ObstacleKind::Solid => {
+                    "list them the other way round, or set kind = \"boundary\" if agents \
+                     belong inside"
+                }
+                ObstacleKind::Boundary => {
+                    "list them the other way round, or set kind = \"solid\" if agents \
+                     belong outside"
+                }
+            };
+            let kind = match kind {
+                ObstacleKind::Solid => "a solid obstacle",
+                ObstacleKind::Boundary => "an enclosing boundary",
+            };
+            format!("the vertices run {got}, but {kind} must run {expected}: {fix}")
+        }
+        ObstacleError::SelfIntersecting { edge_a, edge_b } => format!(
+            "the polygon crosses itself: edge {edge_a} (vertices {edge_a}–{}) meets edge \
+             {edge_b} (vertices {edge_b}–{})",
+            (edge_a + 1) % vertices.len(),
+            (edge_b + 1) % vertices.len()
+        ),
+        ObstacleError::NonFiniteVertex { index } => {
+            format!("vertex {index} is not a point of finite numbers")
+        }
+        other => other.to_string(),
+    })
+}
+
+/// What stops an agent from starting where it was put.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Conflict {
+    /// Its centre is inside a solid obstacle (or outside a boundary).
+    InsideObstacle(usize),
+    /// Its disc crosses an obstacle edge.
+    ObstacleOverlap(usize, f32),
+    /// Its disc overlaps an earlier agent (id, distance between centres in m).
+    Agent(u32, f32),
+}
+
+/// Start positions accepted so far, and the obstacles they must keep clear of.
+pub(crate) struct Placer {
+    obstacles: ObstacleIndex,
+    obstacle_names: Vec<String>,
+    discs: DiscHash,
+    positions: Vec<(Vec2, f32)>,
+    origins: Vec<u32>,
+    origin_names: Vec<String>,
+    /// Whether discs may overlap each other and obstacle edges.
+    pub allow_overlap: bool,
+}
+
+impl Placer {
+    /// A placer for agents of radius at most `max_radius` (m) among `obstacles`, named in
+    /// messages by `obstacle_names`.
+    pub fn new(
+        obstacles: &[ObstacleSpec],
+        obstacle_names: Vec<String>,
+        max_radius: f32,
+        allow_overlap: bool,
+    ) -> Self {
+        Placer {
+            obstacles: ObstacleIndex::new(obstacles, 2.0 * max_radius),
+            obstacle_names,
+            discs: DiscHash::new(max_radius),
+            positions: Vec::new(),
+            origins: Vec::new(),
+            origin_names: Vec::new(),
+            allow_overlap,
+        }
+    }
+
+    /// Starts a new origin (an `[[agents]]` entry or a group), named in messages.
+    pub fn begin(&mut self, name: String) {
+        self.origin_names.push(name);
+    }
+
+    /// Why a disc at `p` of radius `r` cannot start there, if it cannot. Overlaps are
+    /// ignored when `allow_overlap` is set; a centre inside an obstacle never is.
+    pub fn conflict(&self, p: Vec2, r: f32) -> Option<Conflict> {
+        self.conflict_with(p, r, self.allow_overlap)
+    }
+
+    /// As [`Placer::conflict`], with overlaps allowed or not as asked.
+    pub fn conflict_with(&self, p: Vec2, r: f32, allow_overlap: bool) -> Option<Conflict> {
+        match self.obstacles.contact(p, r) {
+            Some(Contact::Inside { obstacle }) => return Some(Conflict::InsideObstacle(obstacle)),
+            Some(Contact::Overlap { obstacle, distance }) if !allow_overlap => {
+                return Some(Conflict::ObstacleOverlap(obstacle, distance))
+            }
+            _ => {}
+        }
+        if allow_overlap {
+            return None;
+        }
+        self.discs
+            .overlapping(p, r)
+            .map(|(id, d)| Conflict::Agent(id, d))
+    }
+
+    /// Whether a disc at `p` of radius `r` is clear of every obstacle (agents aside).
+    pub fn clear_of_obstacles(&self, p: Vec2, r: f32) -> bool {
+        self.obstacles.contact(p, r).is_none()
+    }
+
+    /// Accepts a disc; its id is the number accepted before it.
+    pub fn add(&mut self, p: Vec2, r: f32) {
+        self.discs.insert(p, r);
+        self.positions.push((p, r));
+        self.origins
+            .push(self.origin_names.len().saturating_sub(1) as u32);
+    }
+
+    /// Number of discs accepted.
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// A sentence saying why agent `id`, at `p` with radius `r`, cannot start there.
+    pub fn describe(&self, id: u32, p: Vec2, r: f32, conflict: &Conflict) -> String {
+        const ALLOW: &str = "move it, or set allow_overlap = true in [simulation]";
+        match conflict {
+            Conflict::InsideObstacle(o) => format!(
+                "agent {id} at {} starts inside {}",
+                point(p),
+                self.obstacle_names[*o]
+            ),
+            Conflict::ObstacleOverlap(o, d) => format!(
+                "agent {id} at {} overlaps {}: its centre is {} m from an edge, less than \
+                 its radius {} m; {ALLOW}",
+                point(p),
+                self.obstacle_names[*o],
+                num(*d),
+                num(r)
+            ),
+            Conflict::Agent(other, d) => {
+                let (q, rq) = self.positions[*other as usize];
+                let origin = &self.origin_names[self.origins[*other as usize] as usize];
+                format!(
+                    "agent {id} at {} overlaps agent {other} at {} (from {origin}): their \
+                     centres are {} m apart, less than the sum of their radii {} m; {ALLOW}",
+                    point(p),
+                    point(q),
+                    num(*d),
+                    num(r + rq)
+                )
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_are_reported_with_the_value() {
+        assert_eq!(positive(-1.0).unwrap_err(), "must be > 0, got -1");
+        assert_eq!(positive(0.0).unwrap_err(), "must be > 0, got 0");
+        assert_eq!(
+            positive(f32::INFINITY).unwrap_err(),
+            "must be a finite number, got inf"
+        );
+        assert!(positive(0.1).is_ok());
+        assert_eq!(non_negative(-2.5).unwrap_err(), "must be >= 0, got -2.5");
+        assert!(non_negative(0.0).is_ok());
+        assert_eq!(num(0.19999981), "0.2");
+        assert_eq!(num(-0.0001), "0");
+        assert_eq!(num(12.0), "12");
+    }
+
+    #[test]
+    fn polygons_are_explained() {
+        let cw = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.0, 1.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.0, 0.0),
+        ];
+        let m = check_polygon(&cw, ObstacleKind::Solid).unwrap_err();
+        assert!(
+            m.starts_with(
+                "the vertices run clockwise, but a solid obstacle must run counter-clockwise"
+            ),
+            "{m}"
+        );
+        assert!(check_polygon(&cw, ObstacleKind::Boundary).is_ok());
+        let m = check_polygon(&cw[..2], ObstacleKind::Solid).unwrap_err();
+        assert_eq!(m, "an obstacle needs at least 3 vertices, got 2");
+        let bowtie = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 2.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(0.0, 2.0),
+            Vec2::new(-1.0, 1.0),
+        ];
+        let m = check_polygon(&bowtie, ObstacleKind::Solid).unwrap_err();
+        assert!(m.contains("crosses itself"), "{m}");
+    }
+
+    #[test]
+    fn placer_refuses_overlaps_unless_allowed_but_never_insides() {
+        let block = ObstacleSpec {
+            vertices: vec![
+                Vec2::new(0.0, 0.0),
+                Vec2::new(2.0, 0.0),
+                Vec2::new(2.0, 2.0),
+                Vec2::new(0.0, 2.0),
+            ],
+            kind: ObstacleKind::Solid,
+        };
+        let mut p = Placer::new(
+            std::slice::from_ref(&block),
+            vec!["obstacles[0]".into()],
+            0.5,
+            false,
+        );
+        p.begin("agents[0]".into());
+        assert_eq!(p.conflict(Vec2::new(-2.0, 0.0), 0.5), None);
+        p.add(Vec2::new(-2.0, 0.0), 0.5);
+        let c = p.conflict(Vec2::new(-2.5, 0.0), 0.5).unwrap();
+        assert!(matches!(c, Conflict::Agent(0, _)));
+        let m = p.describe(1, Vec2::new(-2.5, 0.0), 0.5, &c);
+        assert!(
+            m.contains("overlaps agent 0 at (-2, 0) (from agents[0])"),
+            "{m}"
+        );
+        assert_eq!(
+            p.conflict(Vec2::new(1.0, 1.0), 0.5),
+            Some(Conflict::InsideObstacle(0))
+        );
+        let mut lax = Placer::new(&[block], vec!["obstacles[0]".into()], 0.5, true);
+        lax.add(Vec2::new(-2.0, 0.0), 0.5);
+        assert_eq!(lax.conflict(Vec2::new(-2.5, 0.0), 0.5), None);
+        assert_eq!(lax.conflict(Vec2::new(2.2, 1.0), 0.5), None);
+        assert_eq!(
+            lax.conflict(Vec2::new(1.0, 1.0), 0.5),
+            Some(Conflict::InsideObstacle(0))
+        );
+    }
+}
