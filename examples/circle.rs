@@ -8,10 +8,9 @@ use throng::core::math::{abs_sq, normalize};
 use throng::{glam::Vec2, AgentParams, StepParams, World};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut world = World::new(StepParams {
-        time_step: 0.25,
-        ..StepParams::default()
-    })?;
+    // RVO2's exact behaviour; `StepParams::default()` would add Throng's improvements
+    // (symmetry bias, overlap separation), which arrive sooner with fewer overlaps.
+    let mut world = World::new(StepParams::rvo2(0.25))?;
     world.set_agent_defaults(AgentParams {
         radius: 1.5,
         max_speed: 2.0,

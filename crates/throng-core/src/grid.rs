@@ -33,6 +33,8 @@ pub struct EntryExtra {
     pub priority: f32,
     /// Avoidance layers (bit set).
     pub layer: u32,
+    /// Layers this agent avoids.
+    pub avoid_mask: u32,
 }
 
 /// An agent neighbour found by a query.
@@ -203,6 +205,7 @@ impl Grid {
             self.extra[at] = EntryExtra {
                 priority: agents.priority[i],
                 layer: agents.layer[i],
+                avoid_mask: agents.avoid_mask[i],
             };
             self.cell_start[c] += 1;
         }

@@ -117,10 +117,14 @@ pub fn solve_agent(
             velocity: o.velocity,
             radius: o.radius,
         };
-        let share = if params.rvo2_compatible {
+        let theirs = extra[n.entry as usize];
+        let share = if theirs.avoid_mask & agents.layer[i] == 0 {
+            // The other does not avoid this agent: all the avoidance is ours.
+            1.0
+        } else if params.rvo2_compatible {
             0.5
         } else {
-            responsibility(my_priority, extra[n.entry as usize].priority)
+            responsibility(my_priority, theirs.priority)
         };
         scratch.lines.push(agent_line(
             &me,

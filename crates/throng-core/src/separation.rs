@@ -63,9 +63,13 @@ pub fn separate_overlaps(
                 let e = (c * CHUNK + k) as u32;
                 let me = g.entries()[e as usize];
                 let mut any = false;
+                let mine = g.extra()[e as usize];
                 g.for_each_within(e, me.radius + widest, |j, dist_sq| {
                     let sum = me.radius + g.entries()[j as usize].radius;
-                    any |= dist_sq < sum * sum * (1.0 - TOLERANCE).powi(2);
+                    let theirs = g.extra()[j as usize];
+                    let related =
+                        mine.avoid_mask & theirs.layer != 0 || theirs.avoid_mask & mine.layer != 0;
+                    any |= related && dist_sq < sum * sum * (1.0 - TOLERANCE).powi(2);
                 });
                 *flag = any;
             }
@@ -130,9 +134,16 @@ pub fn separate_overlaps(
                 } else {
                     Vec2::new(1.0, 0.0)
                 };
-                let ii = grid.agent_of_entry()[e as usize] as usize;
-                let jj = grid.agent_of_entry()[j as usize] as usize;
-                let share = responsibility(agents.priority[ii], agents.priority[jj]);
+                let (xi, xj) = (grid.extra()[e as usize], grid.extra()[j as usize]);
+                let i_avoids = xi.avoid_mask & xj.layer != 0;
+                let j_avoids = xj.avoid_mask & xi.layer != 0;
+                let share = match (i_avoids, j_avoids) {
+                    (true, true) => responsibility(xi.priority, xj.priority),
+                    (true, false) => 1.0,
+                    (false, true) => 0.0,
+                    // Agents that ignore each other may overlap.
+                    (false, false) => continue,
+                };
                 let step_i = scale(overlap * share, away);
                 let step_j = scale(-overlap * (1.0 - share), away);
                 let clear = |from: Vec2, step: Vec2, radius: f32| {

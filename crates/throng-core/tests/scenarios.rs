@@ -210,3 +210,60 @@ fn agent_inside_a_boundary_stays_inside() {
     assert!(worst < 1e-3, "left the room by {worst}");
     assert!(end.x > 4.0 && end.x < 4.5, "not against the wall: {end}");
 }
+
+/// Largest lateral excursion of each agent of a nearly head-on pair, with priorities.
+fn deviations(priority_a: f32, priority_b: f32) -> (f32, f32) {
+    let mut w = world(0.25);
+    let a = w.add_agent(Vec2::new(-10.0, 0.0)).unwrap();
+    let b = w.add_agent(Vec2::new(10.0, 0.05)).unwrap();
+    w.set_priority(a, priority_a).unwrap();
+    w.set_priority(b, priority_b).unwrap();
+    let (mut da, mut db) = (0.0f32, 0.0f32);
+    for _ in 0..80 {
+        steer(&mut w, a, Vec2::new(10.0, 0.0));
+        steer(&mut w, b, Vec2::new(-10.0, 0.05));
+        w.step();
+        da = da.max(w.position(a).unwrap().y.abs());
+        db = db.max((w.position(b).unwrap().y - 0.05).abs());
+    }
+    (da, db)
+}
+
+#[test]
+fn a_priority_agent_yields_less() {
+    let (even_a, even_b) = deviations(1.0, 1.0);
+    let (vip, other) = deviations(4.0, 1.0);
+    assert!(
+        vip < 0.6 * even_a,
+        "priority agent deviated {vip} (equal: {even_a})"
+    );
+    assert!(
+        other > even_b,
+        "the other deviated {other} (equal: {even_b})"
+    );
+    assert!(world(0.25)
+        .set_priority(AgentHandle::invalid(), 1.0)
+        .is_err());
+}
+
+#[test]
+fn agents_outside_the_avoid_mask_are_ignored() {
+    let run = |mask_a: u32| {
+        let mut w = world(0.25);
+        let a = w.add_agent(Vec2::new(-10.0, 0.0)).unwrap();
+        let b = w.add_agent(Vec2::new(10.0, 0.05)).unwrap();
+        // B is a "ghost" in layer 2; A avoids only what `mask_a` names, B avoids nobody.
+        w.set_layers(b, 2, 0).unwrap();
+        w.set_layers(a, 1, mask_a).unwrap();
+        let mut da = 0.0f32;
+        for _ in 0..80 {
+            steer(&mut w, a, Vec2::new(10.0, 0.0));
+            steer(&mut w, b, Vec2::new(-10.0, 0.05));
+            w.step();
+            da = da.max(w.position(a).unwrap().y.abs());
+        }
+        da
+    };
+    assert!(run(1) < 1e-3, "A avoided an agent outside its mask");
+    assert!(run(u32::MAX) > 1.0, "A did not avoid an agent in its mask");
+}
