@@ -31,7 +31,7 @@ impl GoalKey {
 /// Which way an agent should go.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Heading {
-    /// Straight at the goal (slowing down on it, as direct navigation).
+    /// Straight at a point goal (slowing down on it, as direct navigation).
     Goal(Vec2),
     /// At a waypoint, at full speed.
     Toward(Vec2),
@@ -151,7 +151,7 @@ impl Guidance {
         let wp = map.waypoint(field, edges, p, aim, clearance, avoid, scratch)?;
         Some(Steer {
             heading: match wp.node {
-                None if wp.point == aim => Heading::Goal(aim),
+                None if wp.point == aim => goal_heading(goal, aim),
                 _ => Heading::Toward(wp.point),
             },
             remaining: wp.remaining,
@@ -179,7 +179,7 @@ impl Guidance {
         let clearance = config.sight_clearance * radius;
         if self.edges(obstacles).segment_clear(p, aim, clearance) {
             return Some(Steer {
-                heading: Heading::Goal(aim),
+                heading: goal_heading(goal, aim),
                 remaining: p.distance(aim),
                 node: None,
             });
@@ -220,6 +220,16 @@ impl Guidance {
                 })
             }
         }
+    }
+}
+
+/// Straight at `aim`, a point of `goal`: slowing down on a point goal as direct
+/// navigation does, but at full speed into a region, which counts as reached on entry (so
+/// the agent enters it instead of creeping ever closer to its edge).
+fn goal_heading(goal: &Goal, aim: Vec2) -> Heading {
+    match goal {
+        Goal::Point(_) => Heading::Goal(aim),
+        _ => Heading::Toward(aim),
     }
 }
 
