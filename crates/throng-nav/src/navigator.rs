@@ -410,4 +410,105 @@ mod tests {
         assert_eq!(events.removed, [a]);
         assert!(!world.contains(a));
     }
+
+    /// A world of 0.5 m agents, 0.1 s steps, short horizons.
+    fn small_world() -> World {
+        let mut world = World::with_time_step(0.1).unwrap();
+        world
+            .set_agent_defaults(throng_core::AgentParams {
+                radius: 0.5,
+                max_speed: 1.5,
+                neighbor_dist: 4.0,
+                max_neighbors: 10,
+                time_horizon: 2.0,
+                time_horizon_obst: 1.0,
+            })
+            .unwrap();
+        world
+    }
+
+    fn wall() -> [Vec2; 4] {
+        [
+            Vec2::new(4.0, -4.0),
+            Vec2::new(5.0, -4.0),
+            Vec2::new(5.0, 4.0),
+            Vec2::new(4.0, 4.0),
+        ]
+    }
+
+    #[test]
+    fn obstacles_added_later_are_walked_round() {
+        let mut world = small_world();
+        let a = world.add_agent(Vec2::ZERO).unwrap();
+        let mut nav = Navigator::new();
+        let mut plan = AgentPlan::to_point(Vec2::new(10.0, 0.0), 1.2, 0.3);
+        plan.navigation = Navigation::Roadmap;
+        nav.set_plan(a, plan);
+        let mut events = NavEvents::default();
+        nav.update(&mut world, &mut events);
+        world.step();
+        // Nothing in the way yet: straight at the goal.
+        assert!(world.pref_velocity(a).unwrap().y.abs() < 1e-6);
+        world
+            .add_obstacle(&wall(), throng_core::ObstacleKind::Solid)
+            .unwrap();
+        for _ in 0..400 {
+            nav.update(&mut world, &mut events);
+            if nav.finished(a) {
+                break;
+            }
+            world.step();
+            assert!(!world.obstacles().contains_point(world.position(a).unwrap()));
+        }
+        assert!(nav.finished(a), "at {}", world.position(a).unwrap());
+        assert_eq!(nav.stalled_count(), 0);
+    }
+
+    fn guided_run(navigation: Navigation) -> Vec<Vec2> {
+        let mut world = small_world();
+        world
+            .add_obstacle(&wall(), throng_core::ObstacleKind::Solid)
+            .unwrap();
+        let mut nav = Navigator::new();
+        for k in 0..8 {
+            let y = k as f32 - 3.5;
+            let a = world.add_agent(Vec2::new(0.0, y)).unwrap();
+            let mut plan = AgentPlan::to_point(Vec2::new(10.0, -y), 1.2, 0.3);
+            plan.navigation = navigation;
+            nav.set_plan(a, plan);
+        }
+        let mut events = NavEvents::default();
+        for _ in 0..150 {
+            nav.update(&mut world, &mut events);
+            world.step();
+        }
+        world.positions().to_vec()
+    }
+
+    #[test]
+    fn guidance_is_the_same_on_every_run() {
+        for navigation in [Navigation::Roadmap, Navigation::FlowField] {
+            let first = guided_run(navigation);
+            let again = guided_run(navigation);
+            let bits = |v: &[Vec2]| {
+                v.iter()
+                    .map(|p| (p.x.to_bits(), p.y.to_bits()))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&first), bits(&again), "{navigation:?}");
+        }
+    }
+
+    #[test]
+    fn direct_velocity_is_unchanged_by_the_navigator() {
+        let mut world = small_world();
+        let a = world.add_agent(Vec2::new(0.3, -0.7)).unwrap();
+        let mut nav = Navigator::new();
+        nav.set_plan(a, AgentPlan::to_point(Vec2::new(7.0, 3.0), 1.0, 0.1));
+        nav.update(&mut world, &mut NavEvents::default());
+        assert_eq!(
+            world.pref_velocity(a).unwrap(),
+            direct_velocity(Vec2::new(0.3, -0.7), Vec2::new(7.0, 3.0), 1.0)
+        );
+    }
 }

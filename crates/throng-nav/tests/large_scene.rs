@@ -1,0 +1,70 @@
+//! A large scene: 400 square pillars (1 600 corners). Building the roadmap and a flow field
+//! stays cheap because visibility queries go through the edge hierarchy and links are
+//! pre-filtered by tangency; the paths found are sane.
+
+use std::time::Instant;
+use throng_core::glam::Vec2;
+use throng_core::obstacles::ObstacleSet;
+use throng_core::ObstacleKind;
+use throng_nav::{EdgeIndex, FlowField, FlowGrid, Goal, Roadmap};
+
+fn pillars(n: usize) -> ObstacleSet {
+    let mut set = ObstacleSet::new();
+    for i in 0..n {
+        for j in 0..n {
+            let c = Vec2::new(5.0 * i as f32, 5.0 * j as f32);
+            let (lo, hi) = (c - 1.0, c + 1.0);
+            set.add(
+                &[lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)],
+                ObstacleKind::Solid,
+            )
+            .unwrap();
+        }
+    }
+    set
+}
+
+#[test]
+fn four_hundred_pillars_build_quickly_and_route_sanely() {
+    let set = pillars(20);
+    let t = Instant::now();
+    let edges = EdgeIndex::new(&set);
+    let map = Roadmap::build(&set, &edges, 0.3, 0.1);
+    let built = t.elapsed();
+    let t = Instant::now();
+    let goal = Vec2::new(97.5, 97.5);
+    let field = map.field(&edges, goal);
+    let solved = t.elapsed();
+    let from = Vec2::new(-2.5, -2.5);
+    let path = field
+        .path(&map, &edges, from)
+        .expect("a route through the pillars");
+    let length: f32 = path.windows(2).map(|w| w[0].distance(w[1])).sum();
+    let straight = from.distance(goal);
+    for w in path.windows(2) {
+        assert!(edges.segment_clear(w[0], w[1], 0.3));
+    }
+    let t = Instant::now();
+    let grid = FlowGrid::new(&set, Vec2::splat(-5.0), Vec2::splat(101.0), 0.15, 0.3);
+    let flow = FlowField::new(&grid, &Goal::Point(goal));
+    let marched = t.elapsed();
+    let s = flow.sample(&grid, from).unwrap();
+    eprintln!(
+        "400 pillars: roadmap of {} nodes and {} links built in {built:?}, shortest paths in \
+         {solved:?}; path {length:.1} m (straight {straight:.1} m); flow field of {} x {} cells \
+         in {marched:?}, distance there {:.1} m",
+        map.nodes().len(),
+        map.link_count(),
+        grid.width(),
+        grid.height(),
+        s.distance
+    );
+    assert_eq!(map.nodes().len(), 1600);
+    // The diagonal runs through a pillar every 5 m; the path weaves between them.
+    assert!(length < straight * 1.05, "{length} vs {straight}");
+    assert!(
+        (s.distance - length).abs() < 0.05 * length,
+        "{} vs {length}",
+        s.distance
+    );
+}
