@@ -237,22 +237,45 @@ impl Roadmap {
         avoid: Option<u32>,
         scratch: &mut Vec<(f32, u32)>,
     ) -> Option<Waypoint> {
+        if edges.segment_clear(p, target, clearance) {
+            return Some(Waypoint {
+                point: target,
+                node: None,
+                remaining: p.distance(target),
+            });
+        }
         scratch.clear();
         for (i, (&node, &d)) in self.nodes.iter().zip(&field.dist).enumerate() {
             if d.is_finite() && avoid != Some(i as u32) {
                 scratch.push((p.distance(node) + d, i as u32));
             }
         }
-        scratch.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        // Candidates are tried cheapest first and the first visible one wins, which is
+        // nearly always among the cheapest few: order those first (linear time), and the
+        // rest only if they are all hidden.
+        let order = |a: &(f32, u32), b: &(f32, u32)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+        let head = scratch.len().min(8);
+        if head < scratch.len() {
+            scratch.select_nth_unstable_by(head, order);
+        }
+        scratch[..head].sort_unstable_by(order);
+        let mut sorted = head;
         for c in [clearance, 0.0] {
-            if edges.segment_clear(p, target, c) {
+            if c != clearance && edges.segment_clear(p, target, c) {
                 return Some(Waypoint {
                     point: target,
                     node: None,
                     remaining: p.distance(target),
                 });
             }
-            for &(cost, i) in scratch.iter() {
+            let mut k = 0;
+            while k < scratch.len() {
+                if k == sorted {
+                    scratch[sorted..].sort_unstable_by(order);
+                    sorted = scratch.len();
+                }
+                let (cost, i) = scratch[k];
+                k += 1;
                 let node = self.nodes[i as usize];
                 if !edges.segment_clear(p, node, c) {
                     continue;
