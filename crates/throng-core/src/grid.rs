@@ -259,7 +259,22 @@ impl Grid {
         // search radius then shrinks to the k-th distance before the wider scan.
         let (ax0, ax1) = ((cx - 1).max(0), (cx + 1).min(self.cols - 1));
         let (ay0, ay1) = ((cy - 1).max(0), (cy + 1).min(self.rows - 1));
-        for y in [cy, cy - 1, cy + 1] {
+        // Nearest cells first (the agent's own, then its row, then the nearer row), so that
+        // few candidates have to be moved down the sorted list.
+        self.collect::<LAYERS>(cy, cx, cx, position, me, mask, k, &mut limit, out);
+        if ax0 < cx {
+            self.collect::<LAYERS>(cy, ax0, cx - 1, position, me, mask, k, &mut limit, out);
+        }
+        if ax1 > cx {
+            self.collect::<LAYERS>(cy, cx + 1, ax1, position, me, mask, k, &mut limit, out);
+        }
+        let below_first = position.y - (self.origin.y + cy as f32 * self.cell) < 0.5 * self.cell;
+        let rows = if below_first {
+            [cy - 1, cy + 1]
+        } else {
+            [cy + 1, cy - 1]
+        };
+        for y in rows {
             if (ay0..=ay1).contains(&y) {
                 self.collect::<LAYERS>(y, ax0, ax1, position, me, mask, k, &mut limit, out);
             }
@@ -390,19 +405,22 @@ impl Grid {
                 continue;
             }
             let cand = AgentNeighbor { key, entry };
-            let mut i = out.len();
-            if i < k {
+            if out.len() < k {
                 out.push(cand);
-            } else {
+            }
+            let list = out.as_mut_slice();
+            let mut i = list.len() - 1;
+            while i > 0 {
+                let prev = list[i - 1];
+                if prev.key < key {
+                    break;
+                }
+                list[i] = prev;
                 i -= 1;
             }
-            while i > 0 && out[i - 1].key > key {
-                out[i] = out[i - 1];
-                i -= 1;
-            }
-            out[i] = cand;
-            if out.len() == k {
-                *limit = out[k - 1].key;
+            list[i] = cand;
+            if list.len() == k {
+                *limit = list[k - 1].key;
             }
         }
     }
