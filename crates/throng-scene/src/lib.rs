@@ -56,7 +56,8 @@
 //! - `[simulation]`: `time_step` (s, default 0.25), `max_steps` (default 20 000),
 //!   `stop = "all_arrived" | "max_steps"` (default `all_arrived`), `seed` (default 0, for
 //!   random placement), `allow_overlap` (default false: agents may not start overlapping each
-//!   other or an obstacle's edge), `rvo2_compatible` (default false, read by the runner).
+//!   other or an obstacle's edge), `rvo2_compatible` (default false; true steps exactly as
+//!   RVO2 does, without Throng's improvements).
 //! - `[defaults]`: the agent fields `radius` (1.5), `max_speed` (2), `pref_speed` (1),
 //!   `neighbor_dist` (15), `max_neighbors` (10), `time_horizon` (10), `time_horizon_obst`
 //!   (10), `goal_radius` (the agent's radius: a point goal is reached within it),

@@ -216,7 +216,7 @@ impl Resolver<'_, '_> {
             return Err(self.err(
                 &format!("{path}.{}", given[1]),
                 format!(
-                    "give only one of {}: they all say where the agents go",
+                    "give only one of {}: each says where the agents go",
                     given
                         .iter()
                         .map(|g| format!("`{g}`"))

@@ -45,9 +45,9 @@ pub struct Simulation {
     /// Whether agents may start overlapping each other or an obstacle's edge. Default false.
     /// (An agent whose centre is inside a solid obstacle is refused even then.)
     pub allow_overlap: bool,
-    /// Whether the run should follow RVO2's conventions exactly where Throng offers a choice
-    /// (read by the runner, for agreement with RVO2; the scene itself is the same).
-    /// Default false.
+    /// Whether the world steps exactly as RVO2 does, with Throng's improvements (right-hand
+    /// bias, overlap separation, priorities) off: see `StepParams::rvo2_compatible` in
+    /// throng-core. Default false.
     pub rvo2_compatible: bool,
 }
 

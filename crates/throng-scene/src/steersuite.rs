@@ -120,9 +120,12 @@ impl Reader<'_> {
 
     fn err(&self, node: Node<'_, '_>, field: &str, message: impl Into<String>) -> SceneError {
         let (line, column) = line_col(self.text, node.range().start);
-        SceneError::new(self.file, message)
-            .in_field(field)
-            .at(line, column)
+        let e = SceneError::new(self.file, message).at(line, column);
+        if field.is_empty() {
+            e
+        } else {
+            e.in_field(field)
+        }
     }
 
     fn child<'n, 'i>(node: Node<'n, 'i>, name: &str) -> Option<Node<'n, 'i>> {
@@ -260,7 +263,13 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
     let fixed = blank_misplaced_declaration(text);
     let doc = Document::parse(&fixed).map_err(|e| {
         let pos = e.pos();
-        SceneError::new(origin, format!("XML error: {e}")).at(pos.row as usize, pos.col as usize)
+        let full = e.to_string();
+        let message = full
+            .strip_suffix(&format!(" at {pos}"))
+            .unwrap_or(&full)
+            .to_string();
+        SceneError::new(origin, format!("XML error: {message}"))
+            .at(pos.row as usize, pos.col as usize)
     })?;
     let r = Reader {
         file: origin,
@@ -271,7 +280,7 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
     if root.tag_name().name() != "SteerBenchTestCase" {
         return Err(r.err(
             root,
-            root.tag_name().name(),
+            "",
             format!(
                 "not a SteerSuite test case: the root element is <{}>, expected <SteerBenchTestCase>",
                 root.tag_name().name()

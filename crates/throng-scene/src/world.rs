@@ -8,8 +8,9 @@ use throng_core::{AgentHandle, ObstacleKind, StepParams, World};
 use throng_nav::{Goal, Navigator};
 
 impl Scene {
-    /// A world stepping by `simulation.time_step` with the scene's obstacles and its agents
-    /// added in id order, the handle of each agent (`handles[id]`), and a navigator holding
+    /// A world stepping by `simulation.time_step` (in RVO2-compatible mode when
+    /// `simulation.rvo2_compatible`) with the scene's obstacles and its agents added in id
+    /// order, the handle of each agent (`handles[id]`), and a navigator holding
     /// each agent's plan.
     ///
     /// Spawners are not run here: adding their agents as time passes is the runner's job.
@@ -18,6 +19,7 @@ impl Scene {
             |field: String, message: String| SceneError::new(&self.source, message).in_field(field);
         let mut world = World::new(StepParams {
             time_step: self.simulation.time_step,
+            rvo2_compatible: self.simulation.rvo2_compatible,
             ..StepParams::default()
         })
         .map_err(|e| err("simulation.time_step".into(), e.to_string()))?;

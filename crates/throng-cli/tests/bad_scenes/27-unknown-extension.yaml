@@ -1,0 +1,2 @@
+agents:
+  - position: [0, 0]
