@@ -356,6 +356,15 @@ fn place(
     agents: &mut Vec<AgentSpec>,
 ) -> Result<(), SceneError> {
     let id = agents.len() as u32;
+    if !p.is_finite() {
+        return Err(r.err(
+            path,
+            format!(
+                "agent {id} would start at [{}, {}]: the group's numbers overflow",
+                p.x, p.y
+            ),
+        ));
+    }
     if let Some(c) = placer.conflict(p, kind.params.radius) {
         return Err(r.err(path, placer.describe(id, p, kind.params.radius, &c)));
     }
@@ -501,10 +510,10 @@ pub(crate) fn resolve(raw: RawScene, src: &Source<'_>, origin: &Path) -> Result<
             GroupKind::Grid => req(g.columns) as u64 * req(g.rows) as u64,
             _ => req(g.count) as u64,
         };
-        let count_key = if g.kind == GroupKind::Grid {
-            "columns"
-        } else {
-            "count"
+        let count_key = match g.kind {
+            GroupKind::Grid if g.columns == Some(0) => "columns",
+            GroupKind::Grid => "rows",
+            _ => "count",
         };
         if count == 0 {
             return Err(r.err(&at(count_key), "a group needs at least one agent, got 0"));

@@ -337,12 +337,13 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
             "obstacleRegion" => {
                 let count = r.float_in(node, "numObstacles", &field)?;
                 let size = r.float_in(node, "obstacleSize", &field)?;
-                if size <= 0.0 || count < 0.0 || count.fract() != 0.0 {
+                if size <= 0.0 || !(0.0..=1e6).contains(&count) || count.fract() != 0.0 {
                     return Err(r.err(
                         node,
                         &field,
                         format!(
-                            "needs a whole numObstacles >= 0 and an obstacleSize > 0, got {count} and {size}"
+                            "needs a whole numObstacles from 0 to 1000000 and an obstacleSize > 0, \
+                             got {count} and {size}"
                         ),
                     ));
                 }
