@@ -68,7 +68,8 @@ impl<'t> Source<'t> {
         }
     }
 
-    /// A JSON source (already known to be syntactically valid).
+    /// A source whose positions are found by scanning it as JSON (only valid JSON is
+    /// scanned); also serves plain byte-offset errors for any text.
     pub fn json(file: &'t Path, text: &'t str) -> Self {
         Source {
             file,
