@@ -123,7 +123,7 @@ impl Default for StepParams {
             serial_below: 1024,
             rvo2_compatible: false,
             right_bias: 0.1,
-            separation_passes: 50,
+            separation_passes: 20,
         }
     }
 }
