@@ -11,14 +11,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // RVO2's exact behaviour; `StepParams::default()` would add Throng's improvements
     // (symmetry bias, overlap separation), which arrive sooner with fewer overlaps.
     let mut world = World::new(StepParams::rvo2(0.25))?;
-    world.set_agent_defaults(AgentParams {
-        radius: 1.5,
-        max_speed: 2.0,
-        neighbor_dist: 15.0,
-        max_neighbors: 10,
-        time_horizon: 10.0,
-        time_horizon_obst: 10.0,
-    })?;
+    world.set_agent_defaults(AgentParams::RVO2_CIRCLE)?;
     let n = 250;
     let mut agents = Vec::with_capacity(n);
     for i in 0..n {

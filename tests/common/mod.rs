@@ -100,21 +100,10 @@ impl Scene {
     }
 }
 
-pub fn circle_params() -> AgentParams {
-    AgentParams {
-        radius: 1.5,
-        max_speed: 2.0,
-        neighbor_dist: 15.0,
-        max_neighbors: 10,
-        time_horizon: 10.0,
-        time_horizon_obst: 10.0,
-    }
-}
-
 /// RVO2's Circle example from the recorded initial positions.
 pub fn circle_scene(initial: &[Sample]) -> Scene {
     let mut world = World::new(StepParams::rvo2(0.25)).unwrap();
-    world.set_agent_defaults(circle_params()).unwrap();
+    world.set_agent_defaults(AgentParams::RVO2_CIRCLE).unwrap();
     let agents: Vec<_> = initial
         .iter()
         .map(|s| world.add_agent(s.position).unwrap())

@@ -26,16 +26,22 @@ pub struct AgentParams {
     pub time_horizon_obst: f32,
 }
 
+impl AgentParams {
+    /// The agents of RVO2's Circle example (and the defaults): radius 1.5 m, max speed
+    /// 2 m/s, neighbour distance 15 m, 10 neighbours, time horizons 10 s.
+    pub const RVO2_CIRCLE: AgentParams = AgentParams {
+        radius: 1.5,
+        max_speed: 2.0,
+        neighbor_dist: 15.0,
+        max_neighbors: 10,
+        time_horizon: 10.0,
+        time_horizon_obst: 10.0,
+    };
+}
+
 impl Default for AgentParams {
     fn default() -> Self {
-        AgentParams {
-            radius: 1.5,
-            max_speed: 2.0,
-            neighbor_dist: 15.0,
-            max_neighbors: 10,
-            time_horizon: 10.0,
-            time_horizon_obst: 10.0,
-        }
+        AgentParams::RVO2_CIRCLE
     }
 }
 
