@@ -1,0 +1,235 @@
+//! The command line: `throng run` and `throng validate`.
+
+use crate::error::{CliError, EXIT_OK};
+use crate::output::{OutputOptions, Recorder};
+use crate::progress::human_rate;
+use crate::runner::{RunOptions, RunOutcome, Runner};
+use clap::{Args, Parser, Subcommand};
+use std::ffi::OsString;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// Throng: crowd simulation with ORCA collision avoidance.
+#[derive(Debug, Parser)]
+#[command(name = "throng", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scene: progress on stderr, a summary on stdout, files in the output directory.
+    Run(RunArgs),
+    /// Load and check a scene without running it, and say what it contains.
+    Validate(ValidateArgs),
+}
+
+/// Arguments of `throng run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scene file: .toml, .json, or a SteerSuite test case (.xml).
+    pub scene: PathBuf,
+    /// Output directory [default: ./out/<scene name>].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Stop after at most N steps (replaces the scene's max_steps).
+    #[arg(long, value_name = "N")]
+    pub steps: Option<u64>,
+    /// Threads for the world step [default: one per core]. Results do not depend on it.
+    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Record every K-th step in the trajectory files (the first and last always).
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub record_every: u64,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Also write trajectories.sqlite (JuPedSim's format, loadable with PedPy).
+    #[arg(long)]
+    pub sqlite: bool,
+    /// Also write trajectories.svg (a to-scale picture of every path).
+    #[arg(long)]
+    pub svg: bool,
+}
+
+/// Arguments of `throng validate`.
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// Scene file: .toml, .json, or a SteerSuite test case (.xml).
+    pub scene: PathBuf,
+}
+
+/// Runs the command line `args` (program name first) and returns the exit code. Errors are
+/// printed to stderr as `error: …`.
+pub fn main_with(args: impl IntoIterator<Item = OsString>) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout with code 0; usage errors to stderr with code 2.
+            let _ = e.print();
+            return e.exit_code();
+        }
+    };
+    let result = match cli.command {
+        Command::Run(args) => run(&args),
+        Command::Validate(args) => validate(&args),
+    };
+    match result {
+        Ok(()) => EXIT_OK,
+        Err(e) => {
+            eprintln!("error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+/// `throng validate`: load and build the scene, print what it contains.
+pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
+    let scene = throng_scene::load(&args.scene)?;
+    let runner = Runner::new(scene)?;
+    println!("{}", runner.scene().describe());
+    Ok(())
+}
+
+/// The default output directory of a scene: `./out/<name>`, with characters that cannot be
+/// in a file name replaced by `_`.
+pub fn default_out_dir(scene_name: &str) -> PathBuf {
+    let name: String = scene_name
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || "-_.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let name = if name.is_empty() || name.chars().all(|c| c == '.') {
+        "scene".to_owned()
+    } else {
+        name
+    };
+    Path::new("out").join(name)
+}
+
+/// `throng run`.
+pub fn run(args: &RunArgs) -> Result<(), CliError> {
+    let scene = throng_scene::load(&args.scene)?;
+    let mut runner = Runner::new(scene)?;
+    // The scene is valid: only now does anything appear on disk.
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out_dir(&runner.scene().name));
+    let existed = dir.is_dir();
+    fs::create_dir_all(&dir).map_err(|e| {
+        CliError::Run(format!(
+            "cannot create output directory {}: {e}",
+            dir.display()
+        ))
+    })?;
+    let result = run_into(&mut runner, args, &dir);
+    if result.is_err() && !existed {
+        // Leave nothing behind: the files were never put in place; drop the empty directory.
+        let _ = fs::remove_dir(&dir);
+    }
+    let (outcome, written) = result?;
+    print_summary(&outcome, &dir, &written);
+    Ok(())
+}
+
+fn run_into(
+    runner: &mut Runner,
+    args: &RunArgs,
+    dir: &Path,
+) -> Result<(RunOutcome, Vec<PathBuf>), CliError> {
+    let options = RunOptions {
+        steps: args.steps,
+        threads: args.threads.map(usize::from),
+        record_every: args.record_every,
+        progress: !args.quiet,
+    };
+    let outputs = OutputOptions {
+        sqlite: args.sqlite,
+        svg: args.svg,
+    };
+    let io_error =
+        |e: std::io::Error| CliError::Run(format!("cannot write to {}: {e}", dir.display()));
+    let mut recorder = Recorder::create(
+        dir,
+        runner.scene(),
+        runner.world(),
+        options.record_every,
+        outputs,
+    )
+    .map_err(io_error)?;
+    let outcome = runner
+        .run(&options, &mut recorder)
+        .map_err(|e| CliError::Run(e.to_string()))?;
+    let written = recorder
+        .finish(runner.scene(), runner.world(), &outcome)
+        .map_err(io_error)?;
+    Ok((outcome, written))
+}
+
+fn opt_step(s: Option<u64>) -> String {
+    s.map_or_else(|| "never".to_owned(), |s| format!("step {s}"))
+}
+
+fn print_summary(outcome: &RunOutcome, dir: &Path, written: &[PathBuf]) {
+    let s = &outcome.summary;
+    let spawned = if s.spawned > 0 {
+        format!(" ({} spawned)", s.spawned)
+    } else {
+        String::new()
+    };
+    let why = match s.stop_reason {
+        crate::output::summary::StopReason::AllArrived => "all arrived",
+        crate::output::summary::StopReason::MaxSteps => "max_steps reached",
+        crate::output::summary::StopReason::StepLimit => "--steps limit reached",
+    };
+    println!(
+        "{}: {} agents{spawned}, {} steps ({:.2} s simulated), stopped: {why}",
+        s.scene, s.agents, s.steps, s.sim_time
+    );
+    println!(
+        "arrived {}/{}; 50 % by {}, 90 % by {}, 100 % by {}",
+        s.arrived,
+        s.agents,
+        opt_step(s.arrival_step_50),
+        opt_step(s.arrival_step_90),
+        opt_step(s.arrival_step_100)
+    );
+    if let (Some(t), Some(r)) = (s.mean_time_to_goal, s.mean_path_length_ratio) {
+        println!("mean time to goal {t:.2} s, mean path length ratio {r:.4}");
+    }
+    if s.removed > 0 {
+        let flow = s
+            .flow
+            .map_or_else(String::new, |f| format!(", flow {f:.3} agents/s"));
+        println!("{} left through exits{flow}", s.removed);
+    }
+    let sep = s
+        .min_separation
+        .map_or_else(|| "n/a".to_owned(), |m| format!("{m:.4} m"));
+    println!(
+        "min separation {sep}, max penetration {:.2} %, {} collisions, {} agents inside obstacles",
+        100.0 * s.max_penetration_ratio,
+        s.collisions,
+        s.agents_inside_obstacle
+    );
+    println!(
+        "{:.3} s wall on {} threads, {} agent-steps/s",
+        s.wall_seconds,
+        s.threads,
+        human_rate(s.agent_steps_per_second)
+    );
+    let names: Vec<String> = written
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    println!("wrote {}: {}", dir.display(), names.join(", "));
+}

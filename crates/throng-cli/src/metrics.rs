@@ -1,0 +1,593 @@
+//! What a run measures: separation and collisions between agents, agents inside obstacles,
+//! arrivals, times to goal and path lengths.
+//!
+//! Definitions (they are also the meaning of the fields of `summary.json`):
+//!
+//! - **separation** of a pair: centre distance minus the sum of the radii, m. Negative means
+//!   the discs overlap. `min_separation` is the minimum over every observed state (the initial
+//!   one and the state after every step) and every pair.
+//! - **penetration ratio** of an overlapping pair: overlap / sum of radii (0 = touching,
+//!   1 = concentric). `max_penetration_ratio` is its maximum (0 when nothing ever overlapped).
+//! - **collision**: counted as SteerBench does, one event each time a pair *starts*
+//!   overlapping: its discs overlap by more than [`COLLISION_TOLERANCE`] (1 mm) in a state
+//!   where they did not in the previous observed state. A pair that stays overlapping for
+//!   many steps is one event. The tolerance keeps agents that ORCA leaves exactly touching
+//!   (separation 0 up to rounding, ±10⁻⁶ m) from counting a new event at every flicker of
+//!   the last bit; `min_separation` and `max_penetration_ratio` use no tolerance.
+//! - **inside an obstacle**: an agent's disc overlaps the solid side of an obstacle by more
+//!   than [`INSIDE_TOLERANCE`] (1 mm): its centre is on the solid side (inside a solid
+//!   polygon, or outside an enclosing boundary), or an obstacle edge is closer to its centre
+//!   than `radius − 1 mm`. For a two-vertex wall the segment itself is the solid side.
+//!   `agents_inside_obstacle` counts agents that were inside in at least one observed state.
+//!
+//! Pairs are found with a per-state cell list ([`SeparationTracker`]), not by comparing all
+//! pairs, and edges with a static edge grid ([`ObstacleProbe`]).
+
+use glam::Vec2;
+use throng_core::obstacles::{segment_distance_sq, ObstacleSet};
+use throng_core::ObstacleKind;
+
+/// How far (m) a disc may reach into an obstacle before the agent counts as inside it.
+pub const INSIDE_TOLERANCE: f32 = 1e-3;
+
+/// How far (m) two discs must overlap to count as colliding.
+pub const COLLISION_TOLERANCE: f32 = 1e-3;
+
+/// A uniform grid over a set of points, rebuilt for every observed state (counting sort of
+/// point indices by cell).
+#[derive(Clone, Debug, Default)]
+struct CellList {
+    origin: Vec2,
+    cell: f32,
+    nx: usize,
+    ny: usize,
+    /// `start[c]..start[c + 1]` indexes `items` for cell `c`.
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl CellList {
+    fn rebuild(&mut self, points: &[Vec2], min_cell: f32) {
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        for &p in points {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        if points.is_empty() || !lo.is_finite() || !hi.is_finite() {
+            lo = Vec2::ZERO;
+            hi = Vec2::ZERO;
+        }
+        let extent = (hi - lo).max(Vec2::splat(1e-3));
+        // At least `min_cell`, and no more cells than about four per point.
+        let budget = (4 * points.len()).max(64) as f32;
+        let mut cell = min_cell.max(1e-3);
+        if (extent.x / cell + 1.0) * (extent.y / cell + 1.0) > budget {
+            cell = cell.max((extent.x * extent.y / budget).sqrt());
+            while (extent.x / cell + 1.0) * (extent.y / cell + 1.0) > budget {
+                cell *= 1.25;
+            }
+        }
+        self.origin = lo;
+        self.cell = cell;
+        self.nx = (extent.x / cell) as usize + 1;
+        self.ny = (extent.y / cell) as usize + 1;
+        let cells = self.nx * self.ny;
+        self.start.clear();
+        self.start.resize(cells + 1, 0);
+        for &p in points {
+            let c = self.cell_of(p);
+            self.start[c + 1] += 1;
+        }
+        for c in 0..cells {
+            self.start[c + 1] += self.start[c];
+        }
+        self.items.clear();
+        self.items.resize(points.len(), 0);
+        let mut fill: Vec<u32> = self.start[..cells].to_vec();
+        for (i, &p) in points.iter().enumerate() {
+            let c = self.cell_of(p);
+            self.items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+    }
+
+    fn coords(&self, p: Vec2) -> (usize, usize) {
+        let q = (p - self.origin) / self.cell;
+        let cx = (q.x.max(0.0) as usize).min(self.nx - 1);
+        let cy = (q.y.max(0.0) as usize).min(self.ny - 1);
+        (cx, cy)
+    }
+
+    fn cell_of(&self, p: Vec2) -> usize {
+        let (cx, cy) = self.coords(p);
+        cy * self.nx + cx
+    }
+
+    fn cell_items(&self, cx: usize, cy: usize) -> &[u32] {
+        let c = cy * self.nx + cx;
+        &self.items[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+
+    /// Calls `f` with every cell at Chebyshev distance exactly `ring` from `(cx, cy)`.
+    fn for_ring(&self, cx: usize, cy: usize, ring: usize, mut f: impl FnMut(&[u32])) {
+        let (cx, cy, r) = (cx as isize, cy as isize, ring as isize);
+        let (nx, ny) = (self.nx as isize, self.ny as isize);
+        for y in (cy - r).max(0)..=(cy + r).min(ny - 1) {
+            let edge_row = y == cy - r || y == cy + r;
+            if edge_row {
+                for x in (cx - r).max(0)..=(cx + r).min(nx - 1) {
+                    f(self.cell_items(x as usize, y as usize));
+                }
+            } else {
+                for x in [cx - r, cx + r] {
+                    if (0..nx).contains(&x) {
+                        f(self.cell_items(x as usize, y as usize));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Separation, penetration and collision events between agents over a run.
+#[derive(Clone, Debug, Default)]
+pub struct SeparationTracker {
+    cells: CellList,
+    previous: Vec<(u32, u32)>,
+    current: Vec<(u32, u32)>,
+    min_separation: Option<f32>,
+    max_penetration_ratio: f32,
+    collisions: u64,
+}
+
+impl SeparationTracker {
+    /// A tracker that has observed nothing.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Observes one state: agent `k` is at `positions[k]` with radius `radii[k]` and the
+    /// stable identity `ids[k]` (pairs are recognised from state to state by their ids).
+    pub fn observe(&mut self, positions: &[Vec2], radii: &[f32], ids: &[u32]) {
+        debug_assert!(positions.len() == radii.len() && radii.len() == ids.len());
+        let n = positions.len();
+        let r_max = radii.iter().copied().fold(0.0f32, f32::max);
+        // Cells at least as wide as the largest possible overlap distance, so that every
+        // overlapping pair lies in neighbouring cells.
+        self.cells.rebuild(positions, 2.0 * r_max);
+        let cell = self.cells.cell;
+        let max_ring = self.cells.nx.max(self.cells.ny);
+        let mut best = self.min_separation.unwrap_or(f32::INFINITY);
+        self.current.clear();
+        for i in 0..n {
+            let (p, r) = (positions[i], radii[i]);
+            let (cx, cy) = self.cells.coords(p);
+            let mut ring = 0;
+            loop {
+                let mut ring_best = best;
+                let (current, max_pen) = (&mut self.current, &mut self.max_penetration_ratio);
+                self.cells.for_ring(cx, cy, ring, |items| {
+                    for &j in items {
+                        let j = j as usize;
+                        if j == i {
+                            continue;
+                        }
+                        let sum = r + radii[j];
+                        let sep = p.distance(positions[j]) - sum;
+                        if sep < ring_best {
+                            ring_best = sep;
+                        }
+                        if sep < 0.0 && j > i {
+                            *max_pen = max_pen.max(-sep / sum);
+                            if sep < -COLLISION_TOLERANCE {
+                                current.push((ids[i].min(ids[j]), ids[i].max(ids[j])));
+                            }
+                        }
+                    }
+                });
+                best = ring_best;
+                // Every point in a ring beyond `ring` is at least `ring · cell` away; stop once
+                // that cannot beat the best separation (overlaps need rings 0 and 1 only).
+                if ring >= 1 && (ring as f32 * cell - 2.0 * r_max >= best || ring >= max_ring) {
+                    break;
+                }
+                if ring >= max_ring {
+                    break;
+                }
+                ring += 1;
+            }
+        }
+        if best.is_finite() {
+            self.min_separation = Some(best);
+        }
+        self.current.sort_unstable();
+        self.current.dedup();
+        self.collisions += count_new(&self.previous, &self.current);
+        std::mem::swap(&mut self.previous, &mut self.current);
+    }
+
+    /// Minimum separation seen so far, m (`None` before two agents were ever observed).
+    pub fn min_separation(&self) -> Option<f32> {
+        self.min_separation
+    }
+
+    /// Largest overlap / sum of radii seen so far (0 when nothing overlapped).
+    pub fn max_penetration_ratio(&self) -> f32 {
+        self.max_penetration_ratio
+    }
+
+    /// Collision events so far: each time a pair started overlapping by more than
+    /// [`COLLISION_TOLERANCE`].
+    pub fn collisions(&self) -> u64 {
+        self.collisions
+    }
+
+    /// Pairs (by id, smaller first) overlapping by more than [`COLLISION_TOLERANCE`] in the
+    /// last observed state.
+    pub fn overlapping_pairs(&self) -> &[(u32, u32)] {
+        &self.previous
+    }
+}
+
+/// Number of entries of sorted `current` that are not in sorted `previous`.
+fn count_new(previous: &[(u32, u32)], current: &[(u32, u32)]) -> u64 {
+    let (mut i, mut new) = (0, 0);
+    for pair in current {
+        while i < previous.len() && previous[i] < *pair {
+            i += 1;
+        }
+        if i >= previous.len() || previous[i] != *pair {
+            new += 1;
+        }
+    }
+    new
+}
+
+#[derive(Clone, Debug)]
+struct Polygon {
+    kind: ObstacleKind,
+    vertices: Vec<Vec2>,
+    min: Vec2,
+    max: Vec2,
+}
+
+/// Finds agents whose disc reaches into an obstacle (see the module docs for the rule).
+///
+/// Built once from the world's static obstacles: polygons with their bounding boxes, and
+/// every edge bucketed into a uniform grid.
+#[derive(Clone, Debug)]
+pub struct ObstacleProbe {
+    polygons: Vec<Polygon>,
+    edges: Vec<(Vec2, Vec2)>,
+    origin: Vec2,
+    cell: f32,
+    nx: usize,
+    ny: usize,
+    /// Edge indices per cell.
+    buckets: Vec<Vec<u32>>,
+}
+
+impl ObstacleProbe {
+    /// Indexes the obstacles of a world.
+    pub fn new(set: &ObstacleSet) -> Self {
+        let mut polygons = Vec::new();
+        let mut edges = Vec::new();
+        for index in 0..set.len() {
+            let Some((kind, points)) = set.polygon(index) else {
+                continue;
+            };
+            let vertices: Vec<Vec2> = points.collect();
+            let n = vertices.len();
+            if n >= 2 {
+                let edge_count = if n == 2 { 1 } else { n };
+                for k in 0..edge_count {
+                    edges.push((vertices[k], vertices[(k + 1) % n]));
+                }
+            }
+            let min = vertices
+                .iter()
+                .copied()
+                .fold(Vec2::splat(f32::INFINITY), Vec2::min);
+            let max = vertices
+                .iter()
+                .copied()
+                .fold(Vec2::splat(f32::NEG_INFINITY), Vec2::max);
+            polygons.push(Polygon {
+                kind,
+                vertices,
+                min,
+                max,
+            });
+        }
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        for &(a, b) in &edges {
+            lo = lo.min(a.min(b));
+            hi = hi.max(a.max(b));
+        }
+        if edges.is_empty() {
+            lo = Vec2::ZERO;
+            hi = Vec2::ZERO;
+        }
+        let extent = (hi - lo).max(Vec2::splat(1e-3));
+        let cell = (extent.x.max(extent.y) / 256.0).max(1.0);
+        let nx = (extent.x / cell) as usize + 1;
+        let ny = (extent.y / cell) as usize + 1;
+        let mut probe = ObstacleProbe {
+            polygons,
+            edges,
+            origin: lo,
+            cell,
+            nx,
+            ny,
+            buckets: vec![Vec::new(); nx * ny],
+        };
+        for (e, &(a, b)) in probe.edges.iter().enumerate() {
+            if let Some((x0, y0, x1, y1)) = probe.cell_range(a.min(b), a.max(b)) {
+                for y in y0..=y1 {
+                    for x in x0..=x1 {
+                        probe.buckets[y * nx + x].push(e as u32);
+                    }
+                }
+            }
+        }
+        probe
+    }
+
+    /// Cells overlapping the box `lo..hi`, or `None` when the box misses the grid.
+    fn cell_range(&self, lo: Vec2, hi: Vec2) -> Option<(usize, usize, usize, usize)> {
+        let a = (lo - self.origin) / self.cell;
+        let b = (hi - self.origin) / self.cell;
+        if b.x < 0.0 || b.y < 0.0 || a.x >= self.nx as f32 || a.y >= self.ny as f32 {
+            return None;
+        }
+        let clamp = |v: f32, n: usize| (v.max(0.0) as usize).min(n - 1);
+        Some((
+            clamp(a.x, self.nx),
+            clamp(a.y, self.ny),
+            clamp(b.x, self.nx),
+            clamp(b.y, self.ny),
+        ))
+    }
+
+    /// Whether there are no obstacles at all.
+    pub fn is_empty(&self) -> bool {
+        self.polygons.is_empty()
+    }
+
+    /// Whether a disc at `p` with radius `radius` reaches into an obstacle by more than
+    /// [`INSIDE_TOLERANCE`].
+    pub fn disc_inside(&self, p: Vec2, radius: f32) -> bool {
+        for poly in &self.polygons {
+            if poly.vertices.len() < 3 {
+                continue;
+            }
+            match poly.kind {
+                ObstacleKind::Solid => {
+                    if p.cmpge(poly.min).all()
+                        && p.cmple(poly.max).all()
+                        && point_in_polygon(&poly.vertices, p)
+                    {
+                        return true;
+                    }
+                }
+                ObstacleKind::Boundary => {
+                    if !point_in_polygon(&poly.vertices, p) {
+                        return true;
+                    }
+                }
+            }
+        }
+        let reach = radius - INSIDE_TOLERANCE;
+        if reach <= 0.0 {
+            return false;
+        }
+        let Some((x0, y0, x1, y1)) =
+            self.cell_range(p - Vec2::splat(reach), p + Vec2::splat(reach))
+        else {
+            return false;
+        };
+        let reach_sq = reach * reach;
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                for &e in &self.buckets[y * self.nx + x] {
+                    let (a, b) = self.edges[e as usize];
+                    if segment_distance_sq(p, a, b) < reach_sq {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
+/// Even–odd point-in-polygon test.
+fn point_in_polygon(vertices: &[Vec2], p: Vec2) -> bool {
+    let mut inside = false;
+    let mut j = vertices.len() - 1;
+    for i in 0..vertices.len() {
+        let (a, b) = (vertices[i], vertices[j]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+/// The step by which `fraction` (0–1] of `total` agents had arrived: the
+/// `⌈fraction · total⌉`-th smallest arrival step, or `None` if fewer arrived.
+///
+/// `arrivals` must be sorted ascending.
+pub fn arrival_step_at(arrivals: &[u64], total: usize, fraction: f64) -> Option<u64> {
+    if total == 0 {
+        return None;
+    }
+    let k = ((fraction * total as f64).ceil() as usize).clamp(1, total);
+    arrivals.get(k - 1).copied()
+}
+
+/// Walked distance over straight-line distance, or `None` when the straight line is
+/// shorter than 1 mm (the ratio would mean nothing).
+pub fn path_length_ratio(walked: f64, straight: f64) -> Option<f64> {
+    (straight >= 1e-3).then(|| walked / straight)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute_min_separation(positions: &[Vec2], radii: &[f32]) -> f32 {
+        let mut best = f32::INFINITY;
+        for i in 0..positions.len() {
+            for j in i + 1..positions.len() {
+                best = best.min(positions[i].distance(positions[j]) - radii[i] - radii[j]);
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn collision_events_count_each_start_of_overlap_once() {
+        let mut t = SeparationTracker::new();
+        let radii = [1.0, 1.0, 1.0];
+        let ids = [10, 11, 12];
+        let far = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(5.0, 0.0),
+            Vec2::new(50.0, 0.0),
+        ];
+        let overlapping = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.5, 0.0),
+            Vec2::new(50.0, 0.0),
+        ];
+        t.observe(&far, &radii, &ids);
+        assert_eq!(t.collisions(), 0);
+        // Overlap begins: one event; it lasts three states: still one event.
+        for _ in 0..3 {
+            t.observe(&overlapping, &radii, &ids);
+        }
+        assert_eq!(t.collisions(), 1);
+        assert_eq!(t.overlapping_pairs(), &[(10, 11)]);
+        // They part and meet again: a second event.
+        t.observe(&far, &radii, &ids);
+        t.observe(&overlapping, &radii, &ids);
+        assert_eq!(t.collisions(), 2);
+        assert!((t.max_penetration_ratio() - 0.25).abs() < 1e-6);
+    }
+
+    #[test]
+    fn pairs_are_recognised_by_id_not_by_position_in_the_columns() {
+        let mut t = SeparationTracker::new();
+        let radii = [1.0, 1.0];
+        t.observe(&[Vec2::ZERO, Vec2::new(1.0, 0.0)], &radii, &[3, 4]);
+        // Same pair, columns swapped (as after a swap-remove): not a new event.
+        t.observe(&[Vec2::new(1.0, 0.0), Vec2::ZERO], &radii, &[4, 3]);
+        assert_eq!(t.collisions(), 1);
+    }
+
+    #[test]
+    fn min_separation_is_negative_for_overlap_and_positive_for_gaps() {
+        let mut t = SeparationTracker::new();
+        t.observe(&[Vec2::ZERO, Vec2::new(3.5, 0.0)], &[1.5, 1.5], &[0, 1]);
+        assert!((t.min_separation().unwrap() - 0.5).abs() < 1e-6);
+        assert_eq!(t.collisions(), 0);
+        t.observe(&[Vec2::ZERO, Vec2::new(2.0, 0.0)], &[1.5, 1.5], &[0, 1]);
+        assert!((t.min_separation().unwrap() + 1.0).abs() < 1e-6);
+        assert_eq!(t.collisions(), 1);
+    }
+
+    #[test]
+    fn rounding_level_contact_is_no_collision_but_shows_in_min_separation() {
+        let mut t = SeparationTracker::new();
+        let radii = [1.5, 1.5];
+        for gap in [0.1, -0.0005, 0.0, -0.0009, 0.1] {
+            t.observe(&[Vec2::ZERO, Vec2::new(3.0 + gap, 0.0)], &radii, &[0, 1]);
+        }
+        assert_eq!(t.collisions(), 0);
+        assert!(t.min_separation().unwrap() < -0.0008);
+        assert!(t.max_penetration_ratio() > 0.0);
+        t.observe(&[Vec2::ZERO, Vec2::new(2.99, 0.0)], &radii, &[0, 1]);
+        assert_eq!(t.collisions(), 1);
+    }
+
+    #[test]
+    fn min_separation_matches_brute_force_for_sparse_and_dense_crowds() {
+        let mut rng = crate::rng::SplitMix64::new(5);
+        for (n, extent) in [(2usize, 1000.0f32), (7, 300.0), (300, 60.0), (500, 2000.0)] {
+            let positions: Vec<Vec2> = (0..n)
+                .map(|_| Vec2::new(rng.range_f32(0.0, extent), rng.range_f32(0.0, extent * 0.3)))
+                .collect();
+            let radii: Vec<f32> = (0..n).map(|_| rng.range_f32(0.2, 1.5)).collect();
+            let ids: Vec<u32> = (0..n as u32).collect();
+            let mut t = SeparationTracker::new();
+            t.observe(&positions, &radii, &ids);
+            let expected = brute_min_separation(&positions, &radii);
+            assert!(
+                (t.min_separation().unwrap() - expected).abs() < 1e-4,
+                "n = {n}: {} vs {expected}",
+                t.min_separation().unwrap()
+            );
+        }
+    }
+
+    #[test]
+    fn a_lone_agent_has_no_separation() {
+        let mut t = SeparationTracker::new();
+        t.observe(&[Vec2::ZERO], &[1.0], &[0]);
+        t.observe(&[], &[], &[]);
+        assert_eq!(t.min_separation(), None);
+    }
+
+    #[test]
+    fn discs_count_as_inside_when_they_reach_past_the_tolerance() {
+        let mut set = ObstacleSet::new();
+        let square = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(10.0, 0.0),
+            Vec2::new(10.0, 10.0),
+            Vec2::new(0.0, 10.0),
+        ];
+        set.add(&square, ObstacleKind::Solid).unwrap();
+        let probe = ObstacleProbe::new(&set);
+        assert!(probe.disc_inside(Vec2::new(5.0, 5.0), 0.1), "centre inside");
+        assert!(
+            probe.disc_inside(Vec2::new(-0.5, 5.0), 1.0),
+            "disc crosses an edge"
+        );
+        assert!(
+            !probe.disc_inside(Vec2::new(-1.0, 5.0), 1.0),
+            "touching is not inside"
+        );
+        assert!(
+            !probe.disc_inside(Vec2::new(-0.9995, 5.0), 1.0),
+            "within tolerance"
+        );
+        assert!(!probe.disc_inside(Vec2::new(50.0, 50.0), 1.0));
+
+        let mut room = ObstacleSet::new();
+        let ring: Vec<Vec2> = square.iter().rev().copied().collect();
+        room.add(&ring, ObstacleKind::Boundary).unwrap();
+        let probe = ObstacleProbe::new(&room);
+        assert!(!probe.disc_inside(Vec2::new(5.0, 5.0), 1.0));
+        assert!(probe.disc_inside(Vec2::new(9.5, 5.0), 1.0), "into the wall");
+        assert!(
+            probe.disc_inside(Vec2::new(20.0, 5.0), 1.0),
+            "outside the room"
+        );
+    }
+
+    #[test]
+    fn arrival_steps_and_path_ratio() {
+        let arrivals = [3, 5, 8, 13];
+        assert_eq!(arrival_step_at(&arrivals, 4, 0.5), Some(5));
+        assert_eq!(arrival_step_at(&arrivals, 4, 0.9), Some(13));
+        assert_eq!(arrival_step_at(&arrivals, 4, 1.0), Some(13));
+        assert_eq!(arrival_step_at(&arrivals, 5, 1.0), None);
+        assert_eq!(arrival_step_at(&arrivals, 5, 0.5), Some(8));
+        assert_eq!(arrival_step_at(&[], 0, 0.5), None);
+        assert_eq!(path_length_ratio(15.0, 10.0), Some(1.5));
+        assert_eq!(path_length_ratio(1.0, 0.0), None);
+    }
+}

@@ -1,0 +1,104 @@
+//! Spawners: agents that enter a scene over time.
+//!
+//! A spawner emits `rate` agents per second from `start_time` on (the first at `start_time`
+//! itself), `count` in all; a rate that is zero, negative or not finite emits all `count` at
+//! `start_time`. Each agent is placed at a random point of the spawner's region (a disc or a
+//! rectangle), drawn from a [`SplitMix64`] stream seeded with the scene's seed and the
+//! spawner's index, so placements are the same on every run and thread count. A point where
+//! the new disc would overlap an agent or an obstacle is rejected and another is drawn; after
+//! [`ATTEMPTS`] rejections the agent waits for the next step, when the crowd has moved.
+
+use crate::rng::SplitMix64;
+use glam::Vec2;
+use throng_nav::Goal;
+
+/// Positions drawn per agent and step before the agent is postponed to the next step.
+pub const ATTEMPTS: u32 = 32;
+
+/// How many agents a spawner has released by time `t` (s).
+pub fn due(t: f64, start_time: f32, rate: f32, count: u32) -> u32 {
+    // A tolerance of a microsecond keeps `start_time = k · time_step` on the step it names.
+    let since = t - start_time as f64 + 1e-6;
+    if since < 0.0 {
+        return 0;
+    }
+    if !(rate.is_finite() && rate > 0.0) {
+        return count;
+    }
+    let released = (since * rate as f64).floor() + 1.0;
+    if released >= count as f64 {
+        count
+    } else {
+        released as u32
+    }
+}
+
+/// A uniformly random point of `region` (a point region always gives the point).
+pub fn sample(region: &Goal, rng: &mut SplitMix64) -> Vec2 {
+    match *region {
+        Goal::Point(p) => p,
+        Goal::Circle { center, radius } => {
+            let r = radius * rng.next_f32().sqrt();
+            let a = std::f32::consts::TAU * rng.next_f32();
+            center + r * Vec2::new(a.cos(), a.sin())
+        }
+        Goal::Rect { min, max } => {
+            Vec2::new(rng.range_f32(min.x, max.x), rng.range_f32(min.y, max.y))
+        }
+    }
+}
+
+/// The state of one spawner during a run.
+#[derive(Clone, Debug)]
+pub struct SpawnerState {
+    /// Index of the spawner in the scene.
+    pub index: usize,
+    /// Agents emitted so far.
+    pub emitted: u32,
+    /// Its placement stream.
+    pub rng: SplitMix64,
+}
+
+impl SpawnerState {
+    /// The state of spawner `index` of a scene with seed `seed`, before it emitted anything.
+    pub fn new(index: usize, seed: u64) -> Self {
+        SpawnerState {
+            index,
+            emitted: 0,
+            rng: SplitMix64::for_stream(seed, index as u64),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn release_schedule_follows_rate_from_start_time() {
+        assert_eq!(due(0.0, 1.0, 2.0, 10), 0);
+        assert_eq!(due(1.0, 1.0, 2.0, 10), 1);
+        assert_eq!(due(1.25, 1.0, 2.0, 10), 1);
+        assert_eq!(due(1.5, 1.0, 2.0, 10), 2);
+        assert_eq!(due(100.0, 1.0, 2.0, 10), 10);
+        assert_eq!(due(0.0, 0.0, 0.0, 7), 7);
+    }
+
+    #[test]
+    fn samples_stay_in_their_region() {
+        let mut rng = SplitMix64::new(1);
+        let disc = Goal::Circle {
+            center: Vec2::new(5.0, 5.0),
+            radius: 2.0,
+        };
+        let rect = Goal::Rect {
+            min: Vec2::new(-1.0, 0.0),
+            max: Vec2::new(1.0, 3.0),
+        };
+        for _ in 0..1000 {
+            assert!(sample(&disc, &mut rng).distance(Vec2::new(5.0, 5.0)) <= 2.0 + 1e-5);
+            let p = sample(&rect, &mut rng);
+            assert!(p.x >= -1.0 && p.x <= 1.0 && p.y >= 0.0 && p.y <= 3.0);
+        }
+    }
+}
