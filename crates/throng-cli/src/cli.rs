@@ -1,4 +1,4 @@
-//! The command line: `throng run` and `throng validate`.
+//! The command line: `throng run`, `throng validate` and `throng bench`.
 
 use crate::error::{CliError, EXIT_OK};
 use crate::output::{OutputOptions, Recorder};
@@ -25,6 +25,8 @@ pub enum Command {
     Run(RunArgs),
     /// Load and check a scene without running it, and say what it contains.
     Validate(ValidateArgs),
+    /// Measure the speed of the world step on a standard scene or a scene file.
+    Bench(crate::bench::BenchArgs),
 }
 
 /// Arguments of `throng run`.
@@ -76,6 +78,7 @@ pub fn main_with(args: impl IntoIterator<Item = OsString>) -> i32 {
     let result = match cli.command {
         Command::Run(args) => run(&args),
         Command::Validate(args) => validate(&args),
+        Command::Bench(args) => crate::bench::bench(&args),
     };
     match result {
         Ok(()) => EXIT_OK,

@@ -4,7 +4,8 @@
 //! `throng-scene`), steps its world until everyone has arrived or a step limit is reached,
 //! measures the run ([`metrics`]) and writes `summary.json`, `trajectories.csv` and, on
 //! request, a JuPedSim/PedPy `trajectories.sqlite` and a `trajectories.svg` ([`output`]).
-//! `throng validate SCENE` only checks a scene.
+//! `throng validate SCENE` only checks a scene; `throng bench` times the world step
+//! ([`bench`], on the scenes of [`bench_scenes`]).
 //!
 //! The same machinery is a library. Run a scene for 20 steps and look at the numbers:
 //!
@@ -25,11 +26,14 @@
 //!
 //! Modules: [`cli`] (arguments and commands), [`runner`] (the run loop), [`spawn`]
 //! (spawners), [`metrics`], [`output`] (the files), [`atomic`] (write-then-rename),
-//! [`progress`] (the progress bar), [`rng`], [`error`] (exit codes).
+//! [`progress`] (the progress bar), [`bench`] and [`bench_scenes`], [`rng`], [`error`]
+//! (exit codes).
 
 #![warn(missing_docs)]
 
 pub mod atomic;
+pub mod bench;
+pub mod bench_scenes;
 pub mod cli;
 pub mod error;
 pub mod metrics;
