@@ -121,6 +121,9 @@ pub fn default_out_dir(scene_name: &str) -> PathBuf {
 /// `throng run`.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let scene = throng_scene::load(&args.scene)?;
+    for warning in &scene.warnings {
+        eprintln!("warning: {}: {warning}", scene.source.display());
+    }
     let mut runner = Runner::new(scene)?;
     // The scene is valid: only now does anything appear on disk.
     let dir = args

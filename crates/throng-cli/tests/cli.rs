@@ -57,12 +57,14 @@ fn validate_describes_the_scene_and_writes_nothing() {
 #[test]
 fn default_output_directory_is_out_slash_scene_name() {
     let tmp = tempfile::tempdir().unwrap();
+    // Without --quiet, but stderr is a pipe: no progress bar, nothing on stderr.
     throng(tmp.path())
-        .args(["run", "--quiet", "--steps", "3"])
+        .args(["run", "--steps", "3"])
         .arg(test_scene("spawn_exit.toml"))
         .assert()
         .success()
-        .stdout(predicate::str::contains("spawn_exit"));
+        .stdout(predicate::str::contains("spawn_exit"))
+        .stderr(predicate::str::is_empty());
     let out = tmp.path().join("out/spawn_exit");
     assert_eq!(entries(&out), ["summary.json", "trajectories.csv"]);
     assert_eq!(summary(&out)["steps"], 3);
