@@ -53,7 +53,9 @@ impl CellList {
             lo = lo.min(p);
             hi = hi.max(p);
         }
-        if points.is_empty() || !lo.is_finite() || !hi.is_finite() {
+        // (Positions are finite by the world's invariants; should one not be, the grid
+        // degenerates to one cell instead of growing without bound.)
+        if points.is_empty() || !(hi - lo).is_finite() {
             lo = Vec2::ZERO;
             hi = Vec2::ZERO;
         }
