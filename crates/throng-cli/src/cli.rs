@@ -34,7 +34,7 @@ pub enum Command {
 pub struct RunArgs {
     /// Scene file: .toml, .json, or a SteerSuite test case (.xml).
     pub scene: PathBuf,
-    /// Output directory [default: ./out/<scene name>].
+    /// Output directory [default: ./out/NAME, NAME being the scene's name].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Stop after at most N steps (replaces the scene's max_steps).

@@ -5,7 +5,7 @@
 //! measures the run ([`metrics`]) and writes `summary.json`, `trajectories.csv` and, on
 //! request, a JuPedSim/PedPy `trajectories.sqlite` and a `trajectories.svg` ([`output`]).
 //! `throng validate SCENE` only checks a scene; `throng bench` times the world step
-//! ([`bench`], on the scenes of [`bench_scenes`]).
+//! ([`mod@bench`], on the scenes of [`bench_scenes`]).
 //!
 //! The same machinery is a library. Run a scene for 20 steps and look at the numbers:
 //!
@@ -26,7 +26,7 @@
 //!
 //! Modules: [`cli`] (arguments and commands), [`runner`] (the run loop), [`spawn`]
 //! (spawners), [`metrics`], [`output`] (the files), [`atomic`] (write-then-rename),
-//! [`progress`] (the progress bar), [`bench`] and [`bench_scenes`], [`rng`], [`error`]
+//! [`progress`] (the progress bar), [`mod@bench`] and [`bench_scenes`], [`rng`], [`error`]
 //! (exit codes).
 
 #![warn(missing_docs)]
