@@ -29,6 +29,9 @@ const TOLERANCE: f32 = 1e-4;
 /// worst overlap after 20 sweeps is 1.7 % of the radius sum at 1.0, 0.16 % at 1.8).
 const OVER_RELAXATION: f32 = 1.8;
 
+/// Overlaps below this fraction of the radius sum count as shallow and are over-relaxed.
+const SHALLOW: f32 = 0.05;
+
 /// Sweeps stop once no overlap exceeds this fraction of the radius sum.
 const GOOD_ENOUGH: f32 = 2e-3;
 
@@ -149,8 +152,15 @@ pub fn separate_overlaps(
                     // Agents that ignore each other may overlap.
                     (false, false) => continue,
                 };
-                let step_i = scale(OVER_RELAXATION * overlap * share, away);
-                let step_j = scale(-OVER_RELAXATION * overlap * (1.0 - share), away);
+                // Over-relax only shallow overlaps: pushing deep ones past contact throws
+                // agents into their other neighbours and the sweeps oscillate.
+                let omega = if overlap < SHALLOW * sum {
+                    OVER_RELAXATION
+                } else {
+                    1.0
+                };
+                let step_i = scale(omega * overlap * share, away);
+                let step_j = scale(-omega * overlap * (1.0 - share), away);
                 let clear = |from: Vec2, step: Vec2, radius: f32| {
                     obstacles.is_empty() || keeps_clear(obstacles, from, from + step, radius)
                 };
