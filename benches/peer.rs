@@ -5,7 +5,7 @@
 //!
 //! `cargo bench --bench peer`
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use dodgy_2d::{Agent, AvoidanceOptions};
 use rayon::prelude::*;
 use std::borrow::Cow;
@@ -123,12 +123,17 @@ fn bench_peer(c: &mut Criterion) {
         })
     });
 
+    let world = s.world.clone();
     group.bench_function("throng/step/dense/100000/2t", |b| {
         pool.install(|| {
-            b.iter(|| {
-                s.set_pref_velocities();
-                s.world.step();
-            })
+            b.iter_batched(
+                || world.clone(),
+                |mut w| {
+                    w.step();
+                    w
+                },
+                BatchSize::LargeInput,
+            )
         })
     });
     group.finish();

@@ -2,11 +2,14 @@
 //! 10 000 and 100 000 agents, on 1 and 2 threads, in Throng's default mode; and the dense
 //! scene at 100 000 agents in RVO2-compatible mode. Throughput is in agent-steps per second.
 //!
+//! Every iteration steps a copy of the same world, taken after the 10 warm-up steps (the
+//! copy is not timed), so that all samples measure the same state.
+//!
 //! `cargo bench --bench step`
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use std::time::Duration;
-use throng::core::StepParams;
+use throng::core::{StepParams, World};
 use throng_cli::bench_scenes::{self, BenchScene, RING_WARMUP};
 
 fn pool(threads: usize) -> rayon::ThreadPool {
@@ -14,6 +17,13 @@ fn pool(threads: usize) -> rayon::ThreadPool {
         .num_threads(threads)
         .build()
         .expect("thread pool")
+}
+
+/// The world of a scene after the warm-up, preferred velocities set for the next step.
+fn snapshot(name: &str, n: usize, rvo2: bool) -> World {
+    let mut s = scene(name, n, rvo2);
+    s.set_pref_velocities();
+    s.world
 }
 
 fn scene(name: &str, n: usize, rvo2: bool) -> BenchScene {
@@ -31,6 +41,18 @@ fn scene(name: &str, n: usize, rvo2: bool) -> BenchScene {
     s
 }
 
+/// Times one step of a fresh copy of `world` per iteration.
+fn step_copies(b: &mut criterion::Bencher, world: &World) {
+    b.iter_batched(
+        || world.clone(),
+        |mut w| {
+            w.step();
+            w
+        },
+        BatchSize::LargeInput,
+    )
+}
+
 fn bench_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("step");
     group
@@ -41,15 +63,10 @@ fn bench_step(c: &mut Criterion) {
         for n in [1_000usize, 10_000, 100_000] {
             group.throughput(Throughput::Elements(n as u64));
             for threads in [1usize, 2] {
-                let mut s = scene(name, n, false);
+                let world = snapshot(name, n, false);
                 let pool = pool(threads);
                 group.bench_function(BenchmarkId::new(format!("{name}/{threads}t"), n), |b| {
-                    pool.install(|| {
-                        b.iter(|| {
-                            s.set_pref_velocities();
-                            s.world.step();
-                        })
-                    })
+                    pool.install(|| step_copies(b, &world))
                 });
             }
         }
@@ -57,15 +74,10 @@ fn bench_step(c: &mut Criterion) {
     let n = 100_000;
     group.throughput(Throughput::Elements(n as u64));
     for threads in [1usize, 2] {
-        let mut s = scene("dense", n, true);
+        let world = snapshot("dense", n, true);
         let pool = pool(threads);
         group.bench_function(BenchmarkId::new(format!("dense-rvo2/{threads}t"), n), |b| {
-            pool.install(|| {
-                b.iter(|| {
-                    s.set_pref_velocities();
-                    s.world.step();
-                })
-            })
+            pool.install(|| step_copies(b, &world))
         });
     }
     group.finish();

@@ -75,6 +75,8 @@ pub struct Grid {
     entries: Vec<GridEntry>,
     /// Column index of the agent of each entry.
     agent_of_entry: Vec<u32>,
+    /// Entry of each agent (the inverse of `agent_of_entry`).
+    entry_of_agent: Vec<u32>,
     extra: Vec<EntryExtra>,
     /// Whether any agent uses layers other than the default (all in layer 1, avoiding all).
     uses_layers: bool,
@@ -105,6 +107,11 @@ impl Grid {
     /// The column index of the agent of each entry.
     pub fn agent_of_entry(&self) -> &[u32] {
         &self.agent_of_entry
+    }
+
+    /// The entry of each agent, by column index.
+    pub fn entry_of_agent(&self) -> &[u32] {
+        &self.entry_of_agent
     }
 
     /// Entries in cell order, for in-place position updates by the separation stage (the
@@ -186,6 +193,8 @@ impl Grid {
         self.entries.resize(n, GridEntry::default());
         self.agent_of_entry.clear();
         self.agent_of_entry.resize(n, 0);
+        self.entry_of_agent.clear();
+        self.entry_of_agent.resize(n, 0);
         self.extra.clear();
         self.extra.resize(n, EntryExtra::default());
         self.uses_layers = agents.layer.iter().any(|&l| l != 1)
@@ -202,6 +211,7 @@ impl Grid {
                 order: agents.seq[i],
             };
             self.agent_of_entry[at] = i as u32;
+            self.entry_of_agent[i] = at as u32;
             self.extra[at] = EntryExtra {
                 priority: agents.priority[i],
                 layer: agents.layer[i],

@@ -188,12 +188,37 @@ pub fn compute_velocities(
 }
 
 /// Stage 3: takes the new velocities (in grid-entry order) and moves every agent,
-/// `p += v * dt`.
-pub fn integrate(agents: &mut AgentColumns, grid: &Grid, new_velocity: &[Vec2], time_step: f32) {
-    for (&i, nv) in grid.agent_of_entry().iter().zip(new_velocity) {
-        let i = i as usize;
-        agents.velocity[i] = *nv;
-        agents.position[i] += *nv * time_step;
+/// `p += v * dt`; in parallel above [`StepParams::serial_below`] agents.
+pub fn integrate(
+    agents: &mut AgentColumns,
+    grid: &Grid,
+    new_velocity: &[Vec2],
+    params: &StepParams,
+) {
+    let time_step = params.time_step;
+    let entry_of_agent = grid.entry_of_agent();
+    let serial = agents.len() < params.serial_below;
+    let chunk = |(c, (velocity, position)): (usize, (&mut [Vec2], &mut [Vec2]))| {
+        let entries = &entry_of_agent[c * CHUNK..];
+        for ((v, p), &e) in velocity.iter_mut().zip(position.iter_mut()).zip(entries) {
+            let nv = new_velocity[e as usize];
+            *v = nv;
+            *p += nv * time_step;
+        }
+    };
+    let (velocity, position) = (&mut agents.velocity, &mut agents.position);
+    if serial {
+        velocity
+            .chunks_mut(CHUNK)
+            .zip(position.chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(chunk);
+    } else {
+        velocity
+            .par_chunks_mut(CHUNK)
+            .zip(position.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(chunk);
     }
 }
 
@@ -209,7 +234,7 @@ pub fn step(
 ) {
     rebuild_index(agents, grid);
     compute_velocities(agents, obstacles, grid, params, new_velocity);
-    integrate(agents, grid, new_velocity, params.time_step);
+    integrate(agents, grid, new_velocity, params);
     if !params.rvo2_compatible {
         separate_overlaps(agents, obstacles, grid, params, separation);
     }

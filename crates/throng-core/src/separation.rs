@@ -36,7 +36,7 @@ const SHALLOW: f32 = 0.05;
 const GOOD_ENOUGH: f32 = 2e-3;
 
 /// Working memory of the separation stage, kept between steps.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct SeparationScratch {
     overlapping: Vec<bool>,
     active: Vec<u32>,

@@ -62,7 +62,9 @@ fn finite(v: Vec2, what: &'static str) -> Result<(), AgentError> {
 /// Internally they live in dense columns whose order is an implementation detail; the
 /// slices returned by [`World::positions`] and friends are in the order of
 /// [`World::handles`].
-#[derive(Debug)]
+///
+/// A world can be cloned (a snapshot): the clone steps exactly as the original would.
+#[derive(Clone, Debug)]
 pub struct World {
     params: StepParams,
     defaults: AgentParams,
@@ -370,12 +372,7 @@ impl World {
     ) -> Result<Vec<AgentHandle>, NoSuchAgent> {
         let i = self.handles.get(handle)?;
         pipeline::rebuild_index(&self.agents, &mut self.grid);
-        let e = self
-            .grid
-            .agent_of_entry()
-            .iter()
-            .position(|&a| a as usize == i)
-            .expect("every agent has a grid entry");
+        let e = self.grid.entry_of_agent()[i] as usize;
         let mut scratch = Scratch::default();
         pipeline::find_neighbors(&self.agents, &self.obstacles, &self.grid, e, &mut scratch);
         let agent_of_entry = self.grid.agent_of_entry();
