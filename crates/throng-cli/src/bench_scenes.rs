@@ -24,10 +24,10 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-use crate::rng::SplitMix64;
 use glam::Vec2;
 use throng_core::{AgentError, AgentParams, ParamError, StepParams, World};
 use throng_nav::direct_velocity;
+use throng_scene::rng::Rng;
 
 /// RVO2's Circle example's agent parameters ([`AgentParams::RVO2_CIRCLE`]): radius 1.5 m,
 /// max speed 2 m/s, neighbour distance 15 m, 10 neighbours, time horizons 10 s.
@@ -163,12 +163,12 @@ pub fn ring(n: usize) -> Result<BenchScene, BenchSceneError> {
 pub fn dense(n: usize, seed: u64) -> Result<BenchScene, BenchSceneError> {
     let side = (n as f64).sqrt().ceil().max(1.0) as usize;
     let offset = (side as f32 - 1.0) * 0.5;
-    let mut rng = SplitMix64::new(seed);
+    let mut rng = Rng::new(seed, 0);
     BenchScene::build((0..n).map(move |i| {
         let (col, row) = ((i % side) as f32, (i / side) as f32);
         let jitter = Vec2::new(
-            rng.range_f32(-DENSE_JITTER, DENSE_JITTER),
-            rng.range_f32(-DENSE_JITTER, DENSE_JITTER),
+            rng.range(-DENSE_JITTER, DENSE_JITTER),
+            rng.range(-DENSE_JITTER, DENSE_JITTER),
         );
         DENSE_SPACING * (Vec2::new(col, row) - Vec2::splat(offset)) + jitter
     }))

@@ -39,6 +39,5 @@ pub mod error;
 pub mod metrics;
 pub mod output;
 pub mod progress;
-pub mod rng;
 pub mod runner;
 pub mod spawn;

@@ -516,12 +516,12 @@ mod tests {
 
     #[test]
     fn min_separation_matches_brute_force_for_sparse_and_dense_crowds() {
-        let mut rng = crate::rng::SplitMix64::new(5);
+        let mut rng = throng_scene::rng::Rng::new(5, 0);
         for (n, extent) in [(2usize, 1000.0f32), (7, 300.0), (300, 60.0), (500, 2000.0)] {
             let positions: Vec<Vec2> = (0..n)
-                .map(|_| Vec2::new(rng.range_f32(0.0, extent), rng.range_f32(0.0, extent * 0.3)))
+                .map(|_| Vec2::new(rng.range(0.0, extent), rng.range(0.0, extent * 0.3)))
                 .collect();
-            let radii: Vec<f32> = (0..n).map(|_| rng.range_f32(0.2, 1.5)).collect();
+            let radii: Vec<f32> = (0..n).map(|_| rng.range(0.2, 1.5)).collect();
             let ids: Vec<u32> = (0..n as u32).collect();
             let mut t = SeparationTracker::new();
             t.observe(&positions, &radii, &ids);

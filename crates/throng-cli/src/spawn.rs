@@ -3,14 +3,14 @@
 //! A spawner emits `rate` agents per second from `start_time` on (the first at `start_time`
 //! itself), `count` in all; a rate that is zero, negative or not finite emits all `count` at
 //! `start_time`. Each agent is placed at a random point of the spawner's region (a disc or a
-//! rectangle), drawn from a [`SplitMix64`] stream seeded with the scene's seed and the
+//! rectangle), drawn from a [`Rng`](throng_scene::rng::Rng) stream seeded with the scene's seed and the
 //! spawner's index, so placements are the same on every run and thread count. A point where
 //! the new disc would overlap an agent or an obstacle is rejected and another is drawn; after
 //! [`ATTEMPTS`] rejections the agent waits for the next step, when the crowd has moved.
 
-use crate::rng::SplitMix64;
 use glam::Vec2;
 use throng_nav::Goal;
+use throng_scene::rng::Rng;
 
 /// Positions drawn per agent and step before the agent is postponed to the next step.
 pub const ATTEMPTS: u32 = 32;
@@ -34,17 +34,15 @@ pub fn due(t: f64, start_time: f32, rate: f32, count: u32) -> u32 {
 }
 
 /// A uniformly random point of `region` (a point region always gives the point).
-pub fn sample(region: &Goal, rng: &mut SplitMix64) -> Vec2 {
+pub fn sample(region: &Goal, rng: &mut Rng) -> Vec2 {
     match *region {
         Goal::Point(p) => p,
         Goal::Circle { center, radius } => {
-            let r = radius * rng.next_f32().sqrt();
-            let a = std::f32::consts::TAU * rng.next_f32();
+            let r = radius * rng.unit().sqrt();
+            let a = std::f32::consts::TAU * rng.unit();
             center + r * Vec2::new(a.cos(), a.sin())
         }
-        Goal::Rect { min, max } => {
-            Vec2::new(rng.range_f32(min.x, max.x), rng.range_f32(min.y, max.y))
-        }
+        Goal::Rect { min, max } => Vec2::new(rng.range(min.x, max.x), rng.range(min.y, max.y)),
     }
 }
 
@@ -56,7 +54,7 @@ pub struct SpawnerState {
     /// Agents emitted so far.
     pub emitted: u32,
     /// Its placement stream.
-    pub rng: SplitMix64,
+    pub rng: Rng,
 }
 
 impl SpawnerState {
@@ -65,7 +63,7 @@ impl SpawnerState {
         SpawnerState {
             index,
             emitted: 0,
-            rng: SplitMix64::for_stream(seed, index as u64),
+            rng: Rng::new(seed, index as u64),
         }
     }
 }
@@ -86,7 +84,7 @@ mod tests {
 
     #[test]
     fn samples_stay_in_their_region() {
-        let mut rng = SplitMix64::new(1);
+        let mut rng = Rng::new(1, 0);
         let disc = Goal::Circle {
             center: Vec2::new(5.0, 5.0),
             radius: 2.0,

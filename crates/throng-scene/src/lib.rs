@@ -94,7 +94,7 @@ mod generators;
 mod locate;
 mod parse;
 mod resolve;
-mod rng;
+pub mod rng;
 mod scene;
 mod schema;
 mod spatial;
