@@ -504,6 +504,34 @@ mod tests {
     }
 
     #[test]
+    fn k_nearest_matches_brute_force_on_a_jittered_lattice() {
+        // Spacing 5 and range 15, as in the dense benchmark.
+        let mut state = 99u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let points: Vec<Vec2> = (0..900)
+            .map(|i| {
+                Vec2::new(
+                    (i % 30) as f32 * 5.0 + next(),
+                    (i / 30) as f32 * 5.0 + next(),
+                )
+            })
+            .collect();
+        check(&points, 10, 15.0);
+        check(&points, 25, 15.0);
+        // Exact ties: the lattice without jitter.
+        let exact: Vec<Vec2> = (0..900)
+            .map(|i| Vec2::new((i % 30) as f32 * 5.0, (i / 30) as f32 * 5.0))
+            .collect();
+        check(&exact, 10, 15.0);
+        check(&exact, 4, 15.0);
+    }
+
+    #[test]
     fn degenerate_layouts_do_not_break_the_grid() {
         // All on one point, all on a line, a single agent.
         check(&vec![Vec2::new(3.0, 3.0); 50], 10, 1.0);
