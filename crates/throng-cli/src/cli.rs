@@ -209,6 +209,12 @@ fn print_summary(outcome: &RunOutcome, dir: &Path, written: &[PathBuf]) {
         opt_step(s.arrival_step_90),
         opt_step(s.arrival_step_100)
     );
+    if s.stalled > 0 {
+        println!(
+            "{} of {} agents stalled at some point (no progress towards the goal for a while)",
+            s.stalled, s.agents
+        );
+    }
     if let (Some(t), Some(r)) = (s.mean_time_to_goal, s.mean_path_length_ratio) {
         println!("mean time to goal {t:.2} s, mean path length ratio {r:.4}");
     }
