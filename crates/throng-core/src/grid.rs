@@ -160,18 +160,24 @@ impl Grid {
         cell = cell
             .max(extent.x.max(extent.y) / (4.0 * count))
             .max(1e-3 * (1.0 + extent.x.max(extent.y)));
-        if !cell.is_finite() {
-            cell = 1.0;
+        if !cell.is_finite() || !extent.is_finite() {
+            // Agents spread over more than f32 can measure: one cell holds them all, which
+            // is slow but still exact.
+            cell = f32::MAX;
         }
         loop {
-            let cols = (extent.x / cell) as u64 + 1;
-            let rows = (extent.y / cell) as u64 + 1;
-            if cols * rows <= 4 * n as u64 + 16 {
-                self.cols = cols as i32;
-                self.rows = rows as i32;
+            let cols = ((extent.x / cell) as u64).saturating_add(1);
+            let rows = ((extent.y / cell) as u64).saturating_add(1);
+            if cols.saturating_mul(rows) <= 4 * n as u64 + 16 || cell == f32::MAX {
+                self.cols = cols.clamp(1, 1 << 20) as i32;
+                self.rows = rows.clamp(1, 1 << 20) as i32;
+                if cell == f32::MAX {
+                    self.cols = 1;
+                    self.rows = 1;
+                }
                 break;
             }
-            cell *= 1.25;
+            cell = (cell * 1.25).min(f32::MAX);
         }
         self.origin = lo;
         self.cell = cell;
@@ -529,6 +535,17 @@ mod tests {
             .collect();
         check(&exact, 10, 15.0);
         check(&exact, 4, 15.0);
+    }
+
+    #[test]
+    fn agents_at_the_ends_of_the_f32_range_do_not_break_the_grid() {
+        let points = [
+            Vec2::new(-3.0e38, -3.0e38),
+            Vec2::new(3.0e38, 3.0e38),
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+        ];
+        check(&points, 10, 15.0);
     }
 
     #[test]
