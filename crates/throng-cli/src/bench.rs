@@ -277,9 +277,9 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     if args.json {
         let text = serde_json::to_string_pretty(&report)
             .map_err(|e| CliError::Run(format!("cannot format the report: {e}")))?;
-        println!("{text}");
+        say!("{text}");
     } else {
-        print!("{}", format_table(&report));
+        say!("{}", format_table(&report).trim_end());
     }
     Ok(())
 }

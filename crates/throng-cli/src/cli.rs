@@ -93,7 +93,7 @@ pub fn main_with(args: impl IntoIterator<Item = OsString>) -> i32 {
 pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     let scene = throng_scene::load(&args.scene)?;
     let runner = Runner::new(scene)?;
-    println!("{}", runner.scene().describe());
+    say!("{}", runner.scene().describe());
     Ok(())
 }
 
@@ -182,7 +182,7 @@ fn run_into(
 }
 
 fn opt_step(s: Option<u64>) -> String {
-    s.map_or_else(|| "never".to_owned(), |s| format!("step {s}"))
+    s.map_or_else(|| "not reached".to_owned(), |s| format!("by step {s}"))
 }
 
 fn print_summary(outcome: &RunOutcome, dir: &Path, written: &[PathBuf]) {
@@ -193,16 +193,22 @@ fn print_summary(outcome: &RunOutcome, dir: &Path, written: &[PathBuf]) {
         String::new()
     };
     let why = match s.stop_reason {
+        crate::output::summary::StopReason::AllArrived if !s.all_arrived => {
+            "no agent has anywhere left to go"
+        }
         crate::output::summary::StopReason::AllArrived => "all arrived",
         crate::output::summary::StopReason::MaxSteps => "max_steps reached",
         crate::output::summary::StopReason::StepLimit => "--steps limit reached",
     };
-    println!(
+    say!(
         "{}: {} agents{spawned}, {} steps ({:.2} s simulated), stopped: {why}",
-        s.scene, s.agents, s.steps, s.sim_time
+        s.scene,
+        s.agents,
+        s.steps,
+        s.sim_time
     );
-    println!(
-        "arrived {}/{}; 50 % by {}, 90 % by {}, 100 % by {}",
+    say!(
+        "arrived {}/{}; 50 % {}, 90 % {}, 100 % {}",
         s.arrived,
         s.agents,
         opt_step(s.arrival_step_50),
@@ -210,30 +216,31 @@ fn print_summary(outcome: &RunOutcome, dir: &Path, written: &[PathBuf]) {
         opt_step(s.arrival_step_100)
     );
     if s.stalled > 0 {
-        println!(
+        say!(
             "{} of {} agents stalled at some point (no progress towards the goal for a while)",
-            s.stalled, s.agents
+            s.stalled,
+            s.agents
         );
     }
     if let (Some(t), Some(r)) = (s.mean_time_to_goal, s.mean_path_length_ratio) {
-        println!("mean time to goal {t:.2} s, mean path length ratio {r:.4}");
+        say!("mean time to goal {t:.2} s, mean path length ratio {r:.4}");
     }
     if s.removed > 0 {
         let flow = s
             .flow
             .map_or_else(String::new, |f| format!(", flow {f:.3} agents/s"));
-        println!("{} left through exits{flow}", s.removed);
+        say!("{} left through exits{flow}", s.removed);
     }
     let sep = s
         .min_separation
         .map_or_else(|| "n/a".to_owned(), |m| format!("{m:.4} m"));
-    println!(
+    say!(
         "min separation {sep}, max penetration {:.2} %, {} collisions, {} agents inside obstacles",
         100.0 * s.max_penetration_ratio,
         s.collisions,
         s.agents_inside_obstacle
     );
-    println!(
+    say!(
         "{:.3} s wall on {} threads, {} agent-steps/s",
         s.wall_seconds,
         s.threads,
@@ -243,5 +250,5 @@ fn print_summary(outcome: &RunOutcome, dir: &Path, written: &[PathBuf]) {
         .iter()
         .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
         .collect();
-    println!("wrote {}: {}", dir.display(), names.join(", "));
+    say!("wrote {}: {}", dir.display(), names.join(", "));
 }

@@ -26,10 +26,19 @@
 //!
 //! Modules: [`cli`] (arguments and commands), [`runner`] (the run loop), [`spawn`]
 //! (spawners), [`metrics`], [`output`] (the files), [`atomic`] (write-then-rename),
-//! [`progress`] (the progress bar), [`mod@bench`] and [`bench_scenes`], [`rng`], [`error`]
+//! [`progress`] (the progress bar), [`mod@bench`] and [`bench_scenes`], [`error`]
 //! (exit codes).
 
 #![warn(missing_docs)]
+
+/// Prints a line on stdout, ignoring a closed pipe (`throng run … | head` must not panic:
+/// the files are written by then, and nobody is left to read the rest).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
 
 pub mod atomic;
 pub mod bench;

@@ -340,7 +340,8 @@ impl Runner {
                     sink.frame(step, &frame)?;
                 }
                 stop_reason = reason;
-                all_arrived = here;
+                // Agents without a goal stop a run but have not arrived anywhere.
+                all_arrived = here && self.agents.iter().all(|a| a.arrival_step.is_some());
                 break;
             }
             agent_steps += self.world.len() as u64;

@@ -156,3 +156,22 @@ fn bench_reports_step_times_throughput_and_memory() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn a_closed_stdout_pipe_is_not_a_crash() {
+    // `throng validate scene | head -1`: the reader goes away before the output is done.
+    let tmp = tempfile::tempdir().unwrap();
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("throng"))
+        .current_dir(tmp.path())
+        .arg("validate")
+        .arg(scenes_dir().join("circle.toml"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+}
