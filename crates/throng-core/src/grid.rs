@@ -295,6 +295,28 @@ impl Grid {
                 self.collect::<LAYERS>(y, ax0, ax1, position, me, mask, k, &mut limit, out);
             }
         }
+        // Done if nothing outside the block can be nearer than the k-th found: the block
+        // reaches one cell plus the agent's distance to its own cell's nearest side beyond
+        // it in every direction (where the grid continues).
+        if out.len() == k {
+            let lo = self.origin + Vec2::new(cx as f32, cy as f32) * self.cell;
+            let inner = position - lo;
+            let reach = |has_more: bool, gap: f32| {
+                if has_more {
+                    self.cell + gap
+                } else {
+                    f32::INFINITY
+                }
+            };
+            let clear = reach(cx > 0, inner.x)
+                .min(reach(cx < self.cols - 1, self.cell - inner.x))
+                .min(reach(cy > 0, inner.y))
+                .min(reach(cy < self.rows - 1, self.cell - inner.y))
+                * (1.0 - 1e-5);
+            if clear * clear > f32::from_bits((limit >> 32) as u32) {
+                return;
+            }
+        }
         // Then rows outwards from the agent's, each over the columns the search circle
         // reaches, skipping the block already scanned. The margins keep rounding from
         // ever pruning an agent the exact search would take.
