@@ -3,7 +3,7 @@
 //! A spawner emits `rate` agents per second from `start_time` on (the first at `start_time`
 //! itself), `count` in all; a rate that is zero, negative or not finite emits all `count` at
 //! `start_time`. Each agent is placed at a random point of the spawner's region (a disc or a
-//! rectangle), drawn from a [`Rng`](throng_scene::rng::Rng) stream seeded with the scene's seed and the
+//! rectangle), drawn from a [`Rng`] stream seeded with the scene's seed and the
 //! spawner's index, so placements are the same on every run and thread count. A point where
 //! the new disc would overlap an agent or an obstacle is rejected and another is drawn; after
 //! [`ATTEMPTS`] rejections the agent waits for the next step, when the crowd has moved.
