@@ -396,6 +396,7 @@ impl Runner {
                 let handle = self
                     .world
                     .add_agent_with(p, &spec.params)
+                    .and_then(|h| spec.avoidance.apply(&mut self.world, h).map(|()| h))
                     .map_err(RunError::Spawn)?;
                 self.navigator.set_plan(handle, spec.plan.clone());
                 self.index.insert(handle, self.agents.len());

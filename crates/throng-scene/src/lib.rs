@@ -62,7 +62,9 @@
 //!   `neighbor_dist` (15), `max_neighbors` (10), `time_horizon` (10), `time_horizon_obst`
 //!   (10), `goal_radius` (the agent's radius: a point goal is reached within it),
 //!   `navigation = "direct" | "roadmap" | "flow_field"` (direct), `on_arrival = "stop" |
-//!   "next" | "remove"` (stop). The built-in values are RVO2's Circle example's.
+//!   "next" | "remove"` (stop), `priority` (1: of two agents the higher takes the smaller
+//!   share of the avoidance), `layer` (1, a bit set) and `avoid_mask` (all layers: agents
+//!   in none of them are walked through). The built-in values are RVO2's Circle example's.
 //! - `[[agents]]`: `position = [x, y]` and `goal` (one goal) or `goals` (visited in order;
 //!   `goals = []` stands still), plus any agent field. A goal is `[x, y]`,
 //!   `{ circle = { center = [x, y], radius = r } }` or `{ rect = { min = [x, y], max = [x, y] } }`.
@@ -103,7 +105,9 @@ mod validate;
 mod world;
 
 pub use error::SceneError;
-pub use scene::{AgentSpec, GroupSummary, ObstacleSpec, Scene, Simulation, SpawnerSpec, Stop};
+pub use scene::{
+    AgentSpec, Avoidance, GroupSummary, ObstacleSpec, Scene, Simulation, SpawnerSpec, Stop,
+};
 pub use throng_core::{AgentParams, ObstacleKind};
 pub use throng_nav::{AgentPlan, Goal, Navigation, OnArrival};
 

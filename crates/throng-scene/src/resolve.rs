@@ -5,7 +5,9 @@ use crate::error::SceneError;
 use crate::generators;
 use crate::locate::Source;
 use crate::rng::Rng;
-use crate::scene::{AgentSpec, GroupSummary, ObstacleSpec, Scene, Simulation, SpawnerSpec};
+use crate::scene::{
+    AgentSpec, Avoidance, GroupSummary, ObstacleSpec, Scene, Simulation, SpawnerSpec,
+};
 use crate::schema::{
     AgentFields, GoalDef, GroupKind, RawAgent, RawDefaults, RawGroup, RawScene, RawSpawner, P2,
 };
@@ -34,6 +36,9 @@ fn builtin() -> AgentFields {
         goal_radius: None,
         navigation: Some(Navigation::Direct),
         on_arrival: Some(OnArrival::Stop),
+        priority: None,
+        layer: None,
+        avoid_mask: None,
     }
 }
 
@@ -45,6 +50,7 @@ pub(crate) struct Kind {
     pub goal_radius: f32,
     pub navigation: Navigation,
     pub on_arrival: OnArrival,
+    pub avoidance: Avoidance,
 }
 
 impl Kind {
@@ -66,6 +72,11 @@ impl Kind {
             goal_radius: f.goal_radius.unwrap_or(radius),
             navigation: f.navigation.unwrap_or_default(),
             on_arrival: f.on_arrival.unwrap_or_default(),
+            avoidance: Avoidance {
+                priority: f.priority.unwrap_or(Avoidance::default().priority),
+                layer: f.layer.unwrap_or(Avoidance::default().layer),
+                avoid_mask: f.avoid_mask.unwrap_or(Avoidance::default().avoid_mask),
+            },
         }
     }
 
@@ -139,6 +150,7 @@ impl Resolver<'_, '_> {
             ("pref_speed", f.pref_speed),
             ("neighbor_dist", f.neighbor_dist),
             ("goal_radius", f.goal_radius),
+            ("priority", f.priority),
         ];
         for (key, v) in positive {
             if let Some(v) = v {
@@ -374,6 +386,7 @@ fn place(
         position: p,
         params: kind.params,
         plan: kind.plan(goals),
+        avoidance: kind.avoidance,
     });
     Ok(())
 }
@@ -641,6 +654,7 @@ pub(crate) fn resolve(raw: RawScene, src: &Source<'_>, origin: &Path) -> Result<
             start_time,
             params: kind.params,
             plan: kind.plan(goals),
+            avoidance: kind.avoidance,
         });
     }
 

@@ -87,6 +87,45 @@ pub struct AgentSpec {
     pub params: AgentParams,
     /// Goals and guidance; `plan.pref_speed` is in m/s, `plan.goal_radius` in m.
     pub plan: AgentPlan,
+    /// Priority and avoidance layers.
+    pub avoidance: Avoidance,
+}
+
+/// How much of the avoidance an agent takes on, and whom it avoids (see
+/// [`World::set_priority`](throng_core::World::set_priority) and
+/// [`World::set_layers`](throng_core::World::set_layers)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Avoidance {
+    /// Avoidance priority (≥ 0): of two agents, the higher takes the smaller share of
+    /// the avoidance (Throng mode). Default 1.
+    pub priority: f32,
+    /// Layers the agent belongs to, a bit set. Default 1.
+    pub layer: u32,
+    /// Layers the agent avoids; agents in none of them are walked through. Default all.
+    pub avoid_mask: u32,
+}
+
+impl Default for Avoidance {
+    fn default() -> Self {
+        Avoidance {
+            priority: 1.0,
+            layer: 1,
+            avoid_mask: u32::MAX,
+        }
+    }
+}
+
+impl Avoidance {
+    /// Gives `agent` of `world` these settings.
+    pub fn apply(
+        &self,
+        world: &mut throng_core::World,
+        agent: throng_core::AgentHandle,
+    ) -> Result<(), throng_core::AgentError> {
+        world.set_priority(agent, self.priority)?;
+        world.set_layers(agent, self.layer, self.avoid_mask)?;
+        Ok(())
+    }
 }
 
 /// One static obstacle.
@@ -114,6 +153,8 @@ pub struct SpawnerSpec {
     pub params: AgentParams,
     /// Plan of the agents it adds.
     pub plan: AgentPlan,
+    /// Priority and avoidance layers of the agents it adds.
+    pub avoidance: Avoidance,
 }
 
 /// The agents one generator produced.

@@ -133,6 +133,9 @@ pub(crate) struct AgentFields {
     pub goal_radius: Option<f32>,
     pub navigation: Option<Navigation>,
     pub on_arrival: Option<OnArrival>,
+    pub priority: Option<f32>,
+    pub layer: Option<u32>,
+    pub avoid_mask: Option<u32>,
 }
 
 impl AgentFields {
@@ -149,6 +152,9 @@ impl AgentFields {
             goal_radius: self.goal_radius.or(base.goal_radius),
             navigation: self.navigation.or(base.navigation),
             on_arrival: self.on_arrival.or(base.on_arrival),
+            priority: self.priority.or(base.priority),
+            layer: self.layer.or(base.layer),
+            avoid_mask: self.avoid_mask.or(base.avoid_mask),
         }
     }
 }
@@ -174,6 +180,9 @@ macro_rules! with_agent_fields {
             pub goal_radius: Option<f32>,
             pub navigation: Option<Navigation>,
             pub on_arrival: Option<OnArrival>,
+            pub priority: Option<f32>,
+            pub layer: Option<u32>,
+            pub avoid_mask: Option<u32>,
         }
 
         impl $name {
@@ -190,6 +199,9 @@ macro_rules! with_agent_fields {
                     goal_radius: self.goal_radius,
                     navigation: self.navigation,
                     on_arrival: self.on_arrival,
+                    priority: self.priority,
+                    layer: self.layer,
+                    avoid_mask: self.avoid_mask,
                 }
             }
 

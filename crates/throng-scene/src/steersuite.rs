@@ -50,7 +50,9 @@ use crate::generators::random_point;
 use crate::locate::line_col;
 use crate::resolve::{scene_name, PLACEMENT_TRIES};
 use crate::rng::Rng;
-use crate::scene::{AgentSpec, GroupSummary, ObstacleSpec, Scene, Simulation, SpawnerSpec, Stop};
+use crate::scene::{
+    AgentSpec, Avoidance, GroupSummary, ObstacleSpec, Scene, Simulation, SpawnerSpec, Stop,
+};
 use crate::validate::{check_polygon, num, point, Placer, MAX_AGENTS};
 use roxmltree::{Document, Node};
 use std::f32::consts::PI;
@@ -542,6 +544,7 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
                     position: p,
                     params,
                     plan,
+                    avoidance: Avoidance::default(),
                 });
             }
             MakerKind::Region { count, min, max } => {
@@ -577,6 +580,7 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
                         position: p,
                         params,
                         plan,
+                        avoidance: Avoidance::default(),
                     });
                 }
                 groups.push(GroupSummary {
@@ -609,6 +613,7 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
                     start_time: 0.0,
                     params,
                     plan,
+                    avoidance: Avoidance::default(),
                 });
             }
         }

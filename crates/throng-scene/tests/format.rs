@@ -461,3 +461,42 @@ fn pref_speed_above_max_speed_is_noted() {
     assert!(s.warnings[0].contains("pref_speed 3 m/s is above max_speed 2 m/s"));
     assert!(s.describe().contains("Note: agents[0]: pref_speed 3"));
 }
+
+#[test]
+fn priority_and_layers_reach_the_world_and_bad_priorities_are_refused() {
+    let scene = ok(r#"
+[defaults]
+priority = 2.0
+
+[[agents]]
+position = [0.0, 0.0]
+goal = [10.0, 0.0]
+
+[[agents]]
+position = [0.0, 10.0]
+goal = [10.0, 10.0]
+priority = 0.5
+layer = 2
+avoid_mask = 3
+"#);
+    assert_eq!(scene.agents[0].avoidance.priority, 2.0);
+    assert_eq!(scene.agents[0].avoidance.layer, 1);
+    assert_eq!(scene.agents[0].avoidance.avoid_mask, u32::MAX);
+    assert_eq!(scene.agents[1].avoidance.priority, 0.5);
+    let (world, handles, _) = scene.build_world().unwrap();
+    assert_eq!(world.priority(handles[0]).unwrap(), 2.0);
+    assert_eq!(world.priority(handles[1]).unwrap(), 0.5);
+    assert_eq!(world.layers(handles[1]).unwrap(), (2, 3));
+
+    let err = toml(
+        r#"
+[[agents]]
+position = [0.0, 0.0]
+goal = [1.0, 0.0]
+priority = -1.0
+"#,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("agents[0].priority"), "{err}");
+}
