@@ -252,6 +252,8 @@ pub struct ObstacleVertex {
 pub struct ObstacleSet {
     vertices: Vec<ObstacleVertex>,
     polygons: Vec<(ObstacleKind, std::ops::Range<u32>)>,
+    /// Bounding box of each polygon, (min, max) in m.
+    bounds: Vec<(Vec2, Vec2)>,
     bvh: Option<Bvh>,
 }
 
@@ -290,6 +292,15 @@ impl ObstacleSet {
             });
         }
         self.polygons.push((kind, base..base + n as u32));
+        let lo = vertices
+            .iter()
+            .copied()
+            .fold(Vec2::splat(f32::INFINITY), Vec2::min);
+        let hi = vertices
+            .iter()
+            .copied()
+            .fold(Vec2::splat(f32::NEG_INFINITY), Vec2::max);
+        self.bounds.push((lo, hi));
         self.rebuild_index();
         Ok(id as usize)
     }
@@ -334,17 +345,20 @@ impl ObstacleSet {
 
     /// Whether `p` is inside a solid obstacle or outside a boundary (in the walls).
     pub fn contains_point(&self, p: Vec2) -> bool {
-        self.polygons.iter().any(|(kind, range)| {
-            let verts = &self.vertices[range.start as usize..range.end as usize];
-            if verts.len() < 3 {
-                return false;
-            }
-            let inside = point_in_polygon(verts, p);
-            match kind {
-                ObstacleKind::Solid => inside,
-                ObstacleKind::Boundary => !inside,
-            }
-        })
+        self.polygons
+            .iter()
+            .zip(&self.bounds)
+            .any(|((kind, range), (lo, hi))| {
+                let verts = &self.vertices[range.start as usize..range.end as usize];
+                if verts.len() < 3 {
+                    return false;
+                }
+                let inside = p.cmpge(*lo).all() && p.cmple(*hi).all() && point_in_polygon(verts, p);
+                match kind {
+                    ObstacleKind::Solid => inside,
+                    ObstacleKind::Boundary => !inside,
+                }
+            })
     }
 
     /// Distance from `p` to the nearest obstacle edge, m (infinite without obstacles).
@@ -449,16 +463,71 @@ fn point_in_polygon(verts: &[ObstacleVertex], p: Vec2) -> bool {
     inside
 }
 
-/// Whether the straight segment `a–b` crosses no obstacle edge (line of sight).
-pub fn visible(set: &ObstacleSet, a: Vec2, b: Vec2) -> bool {
-    !set.vertices.iter().any(|v| {
-        let q = set.vertices[v.next as usize].point;
-        let d1 = det(q - v.point, a - v.point);
-        let d2 = det(q - v.point, b - v.point);
-        let d3 = det(b - a, v.point - a);
-        let d4 = det(b - a, q - a);
-        d1 * d2 < 0.0 && d3 * d4 < 0.0
-    })
+/// Whether the segment `a–b` meets the box `[lo, hi]` (slab test).
+fn segment_meets_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for (o, dd, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
+        if dd == 0.0 {
+            if o < l || o > h {
+                return false;
+            }
+        } else {
+            let inv = 1.0 / dd;
+            let (mut ta, mut tb) = ((l - o) * inv, (h - o) * inv);
+            if ta > tb {
+                std::mem::swap(&mut ta, &mut tb);
+            }
+            t0 = t0.max(ta);
+            t1 = t1.min(tb);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether segments `a–b` and `p–q` cross properly (each strictly separates the other's
+/// endpoints).
+fn segments_cross_properly(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> bool {
+    let d1 = det(q - p, a - p);
+    let d2 = det(q - p, b - p);
+    let d3 = det(b - a, p - a);
+    let d4 = det(b - a, q - a);
+    d1 * d2 < 0.0 && d3 * d4 < 0.0
+}
+
+/// Squared distance between two segments that do not cross.
+fn segment_segment_distance_sq(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> f32 {
+    segment_distance_sq(a, p, q)
+        .min(segment_distance_sq(b, p, q))
+        .min(segment_distance_sq(p, a, b))
+        .min(segment_distance_sq(q, a, b))
+}
+
+impl ObstacleSet {
+    /// Whether the segment `a–b` keeps at least `clearance` (m) from every obstacle edge: no
+    /// edge crosses it and none comes nearer than `clearance`. With `clearance = 0` this is
+    /// plain line of sight (an edge that only touches the segment does not block it). Only
+    /// the edges whose boxes the widened segment meets are tested.
+    pub fn segment_clear(&self, a: Vec2, b: Vec2, clearance: f32) -> bool {
+        let Some(bvh) = &self.bvh else { return true };
+        if self.vertices.is_empty() {
+            return true;
+        }
+        let c = clearance.max(0.0);
+        let c_sq = c * c;
+        let pad = Vec2::splat(c);
+        let mut candidates =
+            bvh.leaves(|node| segment_meets_box(a, b, node.mins() - pad, node.maxs() + pad));
+        !candidates.any(|leaf| {
+            let v = &self.vertices[leaf as usize];
+            let (p, q) = (v.point, self.vertices[v.next as usize].point);
+            segments_cross_properly(a, b, p, q)
+                || (c > 0.0 && segment_segment_distance_sq(a, b, p, q) < c_sq)
+        })
+    }
 }
 
 #[cfg(test)]
@@ -583,7 +652,20 @@ mod tests {
         set.add(&square(true), ObstacleKind::Solid).unwrap();
         assert!(set.contains_point(Vec2::new(0.5, 0.5)));
         assert!(!set.contains_point(Vec2::new(1.5, 0.5)));
-        assert!(!visible(&set, Vec2::new(-1.0, 0.5), Vec2::new(2.0, 0.5)));
-        assert!(visible(&set, Vec2::new(-1.0, 1.5), Vec2::new(2.0, 1.5)));
+        assert!(!set.segment_clear(Vec2::new(-1.0, 0.5), Vec2::new(2.0, 0.5), 0.0));
+        assert!(set.segment_clear(Vec2::new(-1.0, 1.5), Vec2::new(2.0, 1.5), 0.0));
+        // Clearance widens the walls: the top edge lies 0.5 m below the segment.
+        assert!(set.segment_clear(Vec2::new(-1.0, 1.5), Vec2::new(2.0, 1.5), 0.4));
+        assert!(!set.segment_clear(Vec2::new(-1.0, 1.5), Vec2::new(2.0, 1.5), 0.6));
+        // Diagonal past the corner (1, 1) at distance √2 / 2 ≈ 0.707.
+        assert!(set.segment_clear(Vec2::new(1.0, 2.0), Vec2::new(2.0, 1.0), 0.7));
+        assert!(!set.segment_clear(Vec2::new(1.0, 2.0), Vec2::new(2.0, 1.0), 0.71));
+        assert!(ObstacleSet::new().segment_clear(Vec2::ZERO, Vec2::X, 1.0));
+        // The nearest edge within a range, through the index.
+        assert!((set.distance_to_edges_near(Vec2::new(0.5, -0.5), 3.0) - 0.5).abs() < 1e-6);
+        assert_eq!(
+            set.distance_to_edges_near(Vec2::new(10.0, 10.0), 3.0),
+            f32::INFINITY
+        );
     }
 }

@@ -7,7 +7,6 @@ use crate::config::NavConfig;
 use crate::flow_field::{FlowField, FlowGrid};
 use crate::goal::Goal;
 use crate::roadmap::{Roadmap, RoadmapField};
-use crate::visibility::EdgeIndex;
 use std::collections::BTreeMap;
 use throng_core::glam::Vec2;
 use throng_core::obstacles::ObstacleSet;
@@ -64,7 +63,6 @@ struct FlowEntry {
 pub(crate) struct Guidance {
     /// (obstacles, vertices) when the caches were built.
     seen: (usize, usize),
-    edges: Option<EdgeIndex>,
     roadmaps: BTreeMap<u32, RoadmapEntry>,
     flows: BTreeMap<u32, FlowEntry>,
     /// Bounding box of every goal ever planned, m.
@@ -116,10 +114,6 @@ impl Guidance {
         }
     }
 
-    fn edges(&mut self, obstacles: &ObstacleSet) -> &EdgeIndex {
-        self.edges.get_or_insert_with(|| EdgeIndex::new(obstacles))
-    }
-
     /// Roadmap guidance for an agent at `p` of radius class `class` (rounded radius
     /// `radius`, m) heading for `goal`.
     #[allow(clippy::too_many_arguments)]
@@ -134,10 +128,8 @@ impl Guidance {
         avoid: Option<u32>,
         scratch: &mut Vec<(f32, u32)>,
     ) -> Option<Steer> {
-        self.edges(obstacles);
-        let edges = self.edges.as_ref()?;
         let entry = self.roadmaps.entry(class).or_insert_with(|| RoadmapEntry {
-            map: Roadmap::build(obstacles, edges, radius, config.roadmap.margin),
+            map: Roadmap::build(obstacles, radius, config.roadmap.margin),
             fields: BTreeMap::new(),
         });
         let target = goal.target();
@@ -145,10 +137,10 @@ impl Guidance {
         let field = entry
             .fields
             .entry(GoalKey::of(&Goal::Point(target)))
-            .or_insert_with(|| map.field(edges, target));
+            .or_insert_with(|| map.field(obstacles, target));
         let aim = steer_point(goal, p);
         let clearance = config.sight_clearance * radius;
-        let wp = map.waypoint(field, edges, p, aim, clearance, avoid, scratch)?;
+        let wp = map.waypoint(field, obstacles, p, aim, clearance, avoid, scratch)?;
         Some(Steer {
             heading: match wp.node {
                 None if wp.point == aim => goal_heading(goal, aim),
@@ -177,7 +169,7 @@ impl Guidance {
         let obstacles = world.obstacles();
         let aim = steer_point(goal, p);
         let clearance = config.sight_clearance * radius;
-        if self.edges(obstacles).segment_clear(p, aim, clearance) {
+        if obstacles.segment_clear(p, aim, clearance) {
             return Some(Steer {
                 heading: goal_heading(goal, aim),
                 remaining: p.distance(aim),

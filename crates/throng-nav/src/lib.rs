@@ -44,8 +44,9 @@
 //! ```
 //!
 //! Layout: [`goal`] (goals, arrival, modes), [`navigator`] (plans and the update),
-//! [`config`] (settings), [`visibility`] (line of sight through a parry2d BVH),
-//! [`roadmap`], [`flow_field`] and [`stall`].
+//! [`config`] (settings), [`roadmap`], [`flow_field`] and [`stall`]. Line of sight is the
+//! core's [`ObstacleSet::segment_clear`](throng_core::obstacles::ObstacleSet::segment_clear),
+//! on the obstacles' own spatial index.
 
 #![warn(missing_docs)]
 
@@ -56,7 +57,6 @@ mod guidance;
 pub mod navigator;
 pub mod roadmap;
 pub mod stall;
-pub mod visibility;
 
 pub use config::NavConfig;
 pub use flow_field::{FlowField, FlowFieldConfig, FlowGrid};
@@ -64,4 +64,3 @@ pub use goal::{direct_velocity, Goal, Navigation, OnArrival};
 pub use navigator::{AgentPlan, NavEvents, Navigator};
 pub use roadmap::{Roadmap, RoadmapConfig, RoadmapField};
 pub use stall::{StallConfig, StallTracker};
-pub use visibility::EdgeIndex;

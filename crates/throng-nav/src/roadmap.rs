@@ -6,7 +6,7 @@
 //! from both edges meeting there; a corner sharper than 60° gets two bevel nodes instead of
 //! one far-away mitre point, and each end of a two-vertex wall gets two. Nodes inside an
 //! obstacle or nearer than `radius` to an edge are dropped. Two nodes are linked when the
-//! segment between them keeps `radius` from every edge ([`EdgeIndex::segment_clear`]) and is
+//! segment between them keeps `radius` from every edge ([`ObstacleSet::segment_clear`]) and is
 //! tangent to the corners at both ends (a cheap test that discards, before any visibility
 //! query, links no shortest path uses).
 //!
@@ -17,7 +17,6 @@
 //! minimising `|p − node| + dist(node, goal)` — the farthest node along its shortest path
 //! that it can see ([`Roadmap::waypoint`]). Ties are broken by node index.
 
-use crate::visibility::EdgeIndex;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use throng_core::glam::Vec2;
@@ -81,7 +80,7 @@ fn outward(u: Vec2) -> Vec2 {
 impl Roadmap {
     /// Builds the graph for agents of `radius` (m) around `obstacles`, whose edges `edges`
     /// indexes; nodes sit `radius + margin` (m) off the corners.
-    pub fn build(obstacles: &ObstacleSet, edges: &EdgeIndex, radius: f32, margin: f32) -> Self {
+    pub fn build(obstacles: &ObstacleSet, radius: f32, margin: f32) -> Self {
         let d = radius + margin.max(0.0);
         let vertices = obstacles.vertices();
         // Candidate nodes, each with the corner it belongs to when that corner can be used
@@ -118,7 +117,9 @@ impl Roadmap {
         let mut nodes = Vec::new();
         let mut anchors = Vec::new();
         for (point, anchor) in candidates {
-            if obstacles.contains_point(point) || edges.distance_to_edges(point, radius) < radius {
+            if obstacles.contains_point(point)
+                || obstacles.distance_to_edges_near(point, radius) < radius
+            {
                 continue;
             }
             nodes.push(point);
@@ -141,7 +142,7 @@ impl Roadmap {
                 if !tangent(i, nodes[j]) || !tangent(j, nodes[i]) {
                     continue;
                 }
-                if edges.segment_clear(nodes[i], nodes[j], radius) {
+                if obstacles.segment_clear(nodes[i], nodes[j], radius) {
                     let w = nodes[i].distance(nodes[j]);
                     adjacency[i].push((j as u32, w));
                     adjacency[j].push((i as u32, w));
@@ -186,14 +187,14 @@ impl Roadmap {
     /// Shortest paths from every node to `goal` (m): Dijkstra from the goal, which links to
     /// every node that sees it with clearance `radius` (or, if none does, with plain line of
     /// sight).
-    pub fn field(&self, edges: &EdgeIndex, goal: Vec2) -> RoadmapField {
+    pub fn field(&self, obstacles: &ObstacleSet, goal: Vec2) -> RoadmapField {
         let n = self.nodes.len();
         let mut dist = vec![f32::INFINITY; n];
         let mut next = vec![TO_GOAL; n];
         let mut heap = BinaryHeap::new();
         for clearance in [self.radius, 0.0] {
             for (i, &node) in self.nodes.iter().enumerate() {
-                if edges.segment_clear(node, goal, clearance) {
+                if obstacles.segment_clear(node, goal, clearance) {
                     dist[i] = node.distance(goal);
                     heap.push(Reverse((dist[i].to_bits(), i as u32)));
                 }
@@ -230,14 +231,14 @@ impl Roadmap {
     pub fn waypoint(
         &self,
         field: &RoadmapField,
-        edges: &EdgeIndex,
+        obstacles: &ObstacleSet,
         p: Vec2,
         target: Vec2,
         clearance: f32,
         avoid: Option<u32>,
         scratch: &mut Vec<(f32, u32)>,
     ) -> Option<Waypoint> {
-        if edges.segment_clear(p, target, clearance) {
+        if obstacles.segment_clear(p, target, clearance) {
             return Some(Waypoint {
                 point: target,
                 node: None,
@@ -261,7 +262,7 @@ impl Roadmap {
         scratch[..head].sort_unstable_by(order);
         let mut sorted = head;
         for c in [clearance, 0.0] {
-            if c != clearance && edges.segment_clear(p, target, c) {
+            if c != clearance && obstacles.segment_clear(p, target, c) {
                 return Some(Waypoint {
                     point: target,
                     node: None,
@@ -277,7 +278,7 @@ impl Roadmap {
                 let (cost, i) = scratch[k];
                 k += 1;
                 let node = self.nodes[i as usize];
-                if !edges.segment_clear(p, node, c) {
+                if !obstacles.segment_clear(p, node, c) {
                     continue;
                 }
                 if p.distance_squared(node) > 1e-6 {
@@ -324,11 +325,16 @@ impl RoadmapField {
     /// The shortest path from `from` to the goal as a list of points (m), starting at
     /// `from` and ending at the goal, for agents of the roadmap's radius; `None` when the
     /// goal cannot be reached.
-    pub fn path(&self, roadmap: &Roadmap, edges: &EdgeIndex, from: Vec2) -> Option<Vec<Vec2>> {
+    pub fn path(
+        &self,
+        roadmap: &Roadmap,
+        obstacles: &ObstacleSet,
+        from: Vec2,
+    ) -> Option<Vec<Vec2>> {
         let mut scratch = Vec::new();
         let first = roadmap.waypoint(
             self,
-            edges,
+            obstacles,
             from,
             self.goal,
             roadmap.radius,
@@ -371,8 +377,7 @@ mod tests {
     fn square_gets_four_mitre_nodes_linked_round_its_sides() {
         let mut set = ObstacleSet::new();
         square(&mut set, Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0));
-        let edges = EdgeIndex::new(&set);
-        let map = Roadmap::build(&set, &edges, 0.5, 0.1);
+        let map = Roadmap::build(&set, 0.5, 0.1);
         assert_eq!(map.nodes().len(), 4);
         for n in map.nodes() {
             assert!((n.abs() - Vec2::splat(1.6)).length() < 1e-5, "{n}");
@@ -385,23 +390,22 @@ mod tests {
     fn path_goes_round_a_square_not_through_it() {
         let mut set = ObstacleSet::new();
         square(&mut set, Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0));
-        let edges = EdgeIndex::new(&set);
-        let map = Roadmap::build(&set, &edges, 0.5, 0.1);
+        let map = Roadmap::build(&set, 0.5, 0.1);
         let goal = Vec2::new(5.0, 0.0);
-        let field = map.field(&edges, goal);
+        let field = map.field(&set, goal);
         let from = Vec2::new(-5.0, 0.0);
-        let path = field.path(&map, &edges, from).unwrap();
+        let path = field.path(&map, &set, from).unwrap();
         // Round one side: from, two corners, goal.
         assert_eq!(path.len(), 4, "{path:?}");
         assert_eq!(path[0], from);
         assert_eq!(*path.last().unwrap(), goal);
         for w in path.windows(2) {
-            assert!(edges.segment_clear(w[0], w[1], 0.5), "{} → {}", w[0], w[1]);
+            assert!(set.segment_clear(w[0], w[1], 0.5), "{} → {}", w[0], w[1]);
         }
         let shortest = 2.0 * Vec2::new(-5.0, 0.0).distance(Vec2::new(-1.6, 1.6)) + 3.2;
         assert!((length(&path) - shortest).abs() < 1e-4, "{}", length(&path));
         // Symmetric choice resolved by node index, the same every time.
-        assert_eq!(field.path(&map, &edges, from).unwrap(), path);
+        assert_eq!(field.path(&map, &set, from).unwrap(), path);
     }
 
     #[test]
@@ -420,15 +424,14 @@ mod tests {
         )
         .unwrap();
         square(&mut set, Vec2::new(-2.0, -2.0), Vec2::new(2.0, 2.0));
-        let edges = EdgeIndex::new(&set);
-        let map = Roadmap::build(&set, &edges, 0.5, 0.1);
+        let map = Roadmap::build(&set, 0.5, 0.1);
         // The room's corners are not convex from inside: only the pillar's four nodes.
         assert_eq!(map.nodes().len(), 4);
-        let outside = map.field(&edges, Vec2::new(20.0, 0.0));
+        let outside = map.field(&set, Vec2::new(20.0, 0.0));
         assert!((0..4).all(|i| outside.distance(i).is_infinite()));
-        assert!(outside.path(&map, &edges, Vec2::new(-5.0, 0.0)).is_none());
-        let behind = map.field(&edges, Vec2::new(5.0, 0.0));
-        let path = behind.path(&map, &edges, Vec2::new(-5.0, 0.0)).unwrap();
+        assert!(outside.path(&map, &set, Vec2::new(-5.0, 0.0)).is_none());
+        let behind = map.field(&set, Vec2::new(5.0, 0.0));
+        let path = behind.path(&map, &set, Vec2::new(-5.0, 0.0)).unwrap();
         assert_eq!(path.len(), 4);
         assert!(path.iter().all(|p| p.x.abs() < 10.0 && p.y.abs() < 10.0));
     }
@@ -441,11 +444,10 @@ mod tests {
             ObstacleKind::Solid,
         )
         .unwrap();
-        let edges = EdgeIndex::new(&set);
-        let map = Roadmap::build(&set, &edges, 0.5, 0.1);
+        let map = Roadmap::build(&set, 0.5, 0.1);
         assert_eq!(map.nodes().len(), 4);
-        let field = map.field(&edges, Vec2::new(4.0, 0.0));
-        let path = field.path(&map, &edges, Vec2::new(-4.0, 0.0)).unwrap();
+        let field = map.field(&set, Vec2::new(4.0, 0.0));
+        let path = field.path(&map, &set, Vec2::new(-4.0, 0.0)).unwrap();
         assert_eq!(path.len(), 4, "{path:?}");
         assert!(path[1].y.abs() > 3.0 && path[2].y.abs() > 3.0);
         assert!(path[1].x < 0.0 && path[2].x > 0.0);

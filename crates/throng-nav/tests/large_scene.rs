@@ -6,7 +6,7 @@ use std::time::Instant;
 use throng_core::glam::Vec2;
 use throng_core::obstacles::ObstacleSet;
 use throng_core::ObstacleKind;
-use throng_nav::{EdgeIndex, FlowField, FlowGrid, Goal, Roadmap};
+use throng_nav::{FlowField, FlowGrid, Goal, Roadmap};
 
 fn pillars(n: usize) -> ObstacleSet {
     let mut set = ObstacleSet::new();
@@ -28,21 +28,20 @@ fn pillars(n: usize) -> ObstacleSet {
 fn four_hundred_pillars_build_quickly_and_route_sanely() {
     let set = pillars(20);
     let t = Instant::now();
-    let edges = EdgeIndex::new(&set);
-    let map = Roadmap::build(&set, &edges, 0.3, 0.1);
+    let map = Roadmap::build(&set, 0.3, 0.1);
     let built = t.elapsed();
     let t = Instant::now();
     let goal = Vec2::new(97.5, 97.5);
-    let field = map.field(&edges, goal);
+    let field = map.field(&set, goal);
     let solved = t.elapsed();
     let from = Vec2::new(-2.5, -2.5);
     let path = field
-        .path(&map, &edges, from)
+        .path(&map, &set, from)
         .expect("a route through the pillars");
     let length: f32 = path.windows(2).map(|w| w[0].distance(w[1])).sum();
     let straight = from.distance(goal);
     for w in path.windows(2) {
-        assert!(edges.segment_clear(w[0], w[1], 0.3));
+        assert!(set.segment_clear(w[0], w[1], 0.3));
     }
     let t = Instant::now();
     let grid = FlowGrid::new(&set, Vec2::splat(-5.0), Vec2::splat(101.0), 0.15, 0.3);
