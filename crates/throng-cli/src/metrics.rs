@@ -21,11 +21,10 @@
 //!   `agents_inside_obstacle` counts agents that were inside in at least one observed state.
 //!
 //! Pairs are found with a per-state cell list ([`SeparationTracker`]), not by comparing all
-//! pairs, and edges with a static edge grid ([`ObstacleProbe`]).
+//! pairs, and edges through the obstacles' own spatial index ([`disc_inside`]).
 
 use glam::Vec2;
-use throng_core::obstacles::{segment_distance_sq, ObstacleSet};
-use throng_core::ObstacleKind;
+use throng_core::obstacles::ObstacleSet;
 
 /// How far (m) a disc may reach into an obstacle before the agent counts as inside it.
 pub const INSIDE_TOLERANCE: f32 = 1e-3;
@@ -245,176 +244,18 @@ fn count_new(previous: &[(u32, u32)], current: &[(u32, u32)]) -> u64 {
     new
 }
 
-#[derive(Clone, Debug)]
-struct Polygon {
-    kind: ObstacleKind,
-    vertices: Vec<Vec2>,
-    min: Vec2,
-    max: Vec2,
-}
-
-/// Finds agents whose disc reaches into an obstacle (see the module docs for the rule).
-///
-/// Built once from the world's static obstacles: polygons with their bounding boxes, and
-/// every edge bucketed into a uniform grid.
-#[derive(Clone, Debug)]
-pub struct ObstacleProbe {
-    polygons: Vec<Polygon>,
-    edges: Vec<(Vec2, Vec2)>,
-    origin: Vec2,
-    cell: f32,
-    nx: usize,
-    ny: usize,
-    /// Edge indices per cell.
-    buckets: Vec<Vec<u32>>,
-}
-
-impl ObstacleProbe {
-    /// Indexes the obstacles of a world.
-    pub fn new(set: &ObstacleSet) -> Self {
-        let mut polygons = Vec::new();
-        let mut edges = Vec::new();
-        for index in 0..set.len() {
-            let Some((kind, points)) = set.polygon(index) else {
-                continue;
-            };
-            let vertices: Vec<Vec2> = points.collect();
-            let n = vertices.len();
-            if n >= 2 {
-                let edge_count = if n == 2 { 1 } else { n };
-                for k in 0..edge_count {
-                    edges.push((vertices[k], vertices[(k + 1) % n]));
-                }
-            }
-            let min = vertices
-                .iter()
-                .copied()
-                .fold(Vec2::splat(f32::INFINITY), Vec2::min);
-            let max = vertices
-                .iter()
-                .copied()
-                .fold(Vec2::splat(f32::NEG_INFINITY), Vec2::max);
-            polygons.push(Polygon {
-                kind,
-                vertices,
-                min,
-                max,
-            });
-        }
-        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-        for &(a, b) in &edges {
-            lo = lo.min(a.min(b));
-            hi = hi.max(a.max(b));
-        }
-        if edges.is_empty() {
-            lo = Vec2::ZERO;
-            hi = Vec2::ZERO;
-        }
-        let extent = (hi - lo).max(Vec2::splat(1e-3));
-        let cell = (extent.x.max(extent.y) / 256.0).max(1.0);
-        let nx = (extent.x / cell) as usize + 1;
-        let ny = (extent.y / cell) as usize + 1;
-        let mut probe = ObstacleProbe {
-            polygons,
-            edges,
-            origin: lo,
-            cell,
-            nx,
-            ny,
-            buckets: vec![Vec::new(); nx * ny],
-        };
-        for (e, &(a, b)) in probe.edges.iter().enumerate() {
-            if let Some((x0, y0, x1, y1)) = probe.cell_range(a.min(b), a.max(b)) {
-                for y in y0..=y1 {
-                    for x in x0..=x1 {
-                        probe.buckets[y * nx + x].push(e as u32);
-                    }
-                }
-            }
-        }
-        probe
+/// Whether a disc at `p` with radius `radius` reaches into an obstacle of `obstacles` by
+/// more than [`INSIDE_TOLERANCE`]: its centre is on the solid side, or an edge is nearer
+/// than `radius − INSIDE_TOLERANCE` (found through the obstacles' own spatial index).
+pub fn disc_inside(obstacles: &ObstacleSet, p: Vec2, radius: f32) -> bool {
+    if obstacles.is_empty() {
+        return false;
     }
-
-    /// Cells overlapping the box `lo..hi`, or `None` when the box misses the grid.
-    fn cell_range(&self, lo: Vec2, hi: Vec2) -> Option<(usize, usize, usize, usize)> {
-        let a = (lo - self.origin) / self.cell;
-        let b = (hi - self.origin) / self.cell;
-        if b.x < 0.0 || b.y < 0.0 || a.x >= self.nx as f32 || a.y >= self.ny as f32 {
-            return None;
-        }
-        let clamp = |v: f32, n: usize| (v.max(0.0) as usize).min(n - 1);
-        Some((
-            clamp(a.x, self.nx),
-            clamp(a.y, self.ny),
-            clamp(b.x, self.nx),
-            clamp(b.y, self.ny),
-        ))
+    if obstacles.contains_point(p) {
+        return true;
     }
-
-    /// Whether there are no obstacles at all.
-    pub fn is_empty(&self) -> bool {
-        self.polygons.is_empty()
-    }
-
-    /// Whether a disc at `p` with radius `radius` reaches into an obstacle by more than
-    /// [`INSIDE_TOLERANCE`].
-    pub fn disc_inside(&self, p: Vec2, radius: f32) -> bool {
-        for poly in &self.polygons {
-            if poly.vertices.len() < 3 {
-                continue;
-            }
-            match poly.kind {
-                ObstacleKind::Solid => {
-                    if p.cmpge(poly.min).all()
-                        && p.cmple(poly.max).all()
-                        && point_in_polygon(&poly.vertices, p)
-                    {
-                        return true;
-                    }
-                }
-                ObstacleKind::Boundary => {
-                    if !point_in_polygon(&poly.vertices, p) {
-                        return true;
-                    }
-                }
-            }
-        }
-        let reach = radius - INSIDE_TOLERANCE;
-        if reach <= 0.0 {
-            return false;
-        }
-        let Some((x0, y0, x1, y1)) =
-            self.cell_range(p - Vec2::splat(reach), p + Vec2::splat(reach))
-        else {
-            return false;
-        };
-        let reach_sq = reach * reach;
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                for &e in &self.buckets[y * self.nx + x] {
-                    let (a, b) = self.edges[e as usize];
-                    if segment_distance_sq(p, a, b) < reach_sq {
-                        return true;
-                    }
-                }
-            }
-        }
-        false
-    }
-}
-
-/// Even–odd point-in-polygon test.
-fn point_in_polygon(vertices: &[Vec2], p: Vec2) -> bool {
-    let mut inside = false;
-    let mut j = vertices.len() - 1;
-    for i in 0..vertices.len() {
-        let (a, b) = (vertices[i], vertices[j]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
+    let reach = radius - INSIDE_TOLERANCE;
+    reach > 0.0 && obstacles.distance_to_edges_near(p, reach) < reach
 }
 
 /// The step by which `fraction` (0–1] of `total` agents had arrived: the
@@ -438,6 +279,7 @@ pub fn path_length_ratio(walked: f64, straight: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use throng_core::ObstacleKind;
 
     fn brute_min_separation(positions: &[Vec2], radii: &[f32]) -> f32 {
         let mut best = f32::INFINITY;
@@ -552,30 +394,31 @@ mod tests {
             Vec2::new(0.0, 10.0),
         ];
         set.add(&square, ObstacleKind::Solid).unwrap();
-        let probe = ObstacleProbe::new(&set);
-        assert!(probe.disc_inside(Vec2::new(5.0, 5.0), 0.1), "centre inside");
+        assert!(disc_inside(&set, Vec2::new(5.0, 5.0), 0.1), "centre inside");
         assert!(
-            probe.disc_inside(Vec2::new(-0.5, 5.0), 1.0),
+            disc_inside(&set, Vec2::new(-0.5, 5.0), 1.0),
             "disc crosses an edge"
         );
         assert!(
-            !probe.disc_inside(Vec2::new(-1.0, 5.0), 1.0),
+            !disc_inside(&set, Vec2::new(-1.0, 5.0), 1.0),
             "touching is not inside"
         );
         assert!(
-            !probe.disc_inside(Vec2::new(-0.9995, 5.0), 1.0),
+            !disc_inside(&set, Vec2::new(-0.9995, 5.0), 1.0),
             "within tolerance"
         );
-        assert!(!probe.disc_inside(Vec2::new(50.0, 50.0), 1.0));
+        assert!(!disc_inside(&set, Vec2::new(50.0, 50.0), 1.0));
 
         let mut room = ObstacleSet::new();
         let ring: Vec<Vec2> = square.iter().rev().copied().collect();
         room.add(&ring, ObstacleKind::Boundary).unwrap();
-        let probe = ObstacleProbe::new(&room);
-        assert!(!probe.disc_inside(Vec2::new(5.0, 5.0), 1.0));
-        assert!(probe.disc_inside(Vec2::new(9.5, 5.0), 1.0), "into the wall");
+        assert!(!disc_inside(&room, Vec2::new(5.0, 5.0), 1.0));
         assert!(
-            probe.disc_inside(Vec2::new(20.0, 5.0), 1.0),
+            disc_inside(&room, Vec2::new(9.5, 5.0), 1.0),
+            "into the wall"
+        );
+        assert!(
+            disc_inside(&room, Vec2::new(20.0, 5.0), 1.0),
             "outside the room"
         );
     }

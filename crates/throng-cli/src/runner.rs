@@ -22,7 +22,7 @@
 //! itself does not depend on the thread count, so a run's outputs are identical for any
 //! `--threads`.
 
-use crate::metrics::{self, ObstacleProbe, SeparationTracker};
+use crate::metrics::{self, SeparationTracker};
 use crate::output::summary::{StopReason, Summary};
 use crate::progress::Progress;
 use crate::spawn::{self, SpawnerState};
@@ -211,7 +211,6 @@ pub struct Runner {
     agents: Vec<AgentRecord>,
     spawners: Vec<SpawnerState>,
     next_id: u32,
-    probe: ObstacleProbe,
     separation: SeparationTracker,
 }
 
@@ -245,7 +244,6 @@ impl Runner {
         let spawners = (0..scene.spawners.len())
             .map(|i| SpawnerState::new(i, scene.simulation.seed))
             .collect();
-        let probe = ObstacleProbe::new(world.obstacles());
         Ok(Runner {
             scene,
             world,
@@ -254,7 +252,6 @@ impl Runner {
             agents,
             spawners,
             next_id,
-            probe,
             separation: SeparationTracker::new(),
         })
     }
@@ -418,7 +415,7 @@ impl Runner {
     fn is_free(&self, p: Vec2, radius: f32) -> bool {
         let obstacles = self.world.obstacles();
         if !obstacles.is_empty()
-            && (obstacles.contains_point(p) || obstacles.distance_to_edges(p) < radius)
+            && (obstacles.contains_point(p) || obstacles.distance_to_edges_near(p, radius) < radius)
         {
             return false;
         }
@@ -476,8 +473,7 @@ impl Runner {
             ids.push(agent.id);
             let p = positions[k];
             if !agent.was_inside_obstacle
-                && !self.probe.is_empty()
-                && self.probe.disc_inside(p, radii[k])
+                && metrics::disc_inside(self.world.obstacles(), p, radii[k])
             {
                 agent.was_inside_obstacle = true;
             }
