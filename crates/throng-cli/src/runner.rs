@@ -318,7 +318,7 @@ impl Runner {
                 self.index.remove(h);
             }
             self.measure(&mut ids);
-            let recorded = step % record_every == 0;
+            let recorded = step.is_multiple_of(record_every);
             if recorded {
                 self.fill_frame(&mut frame);
                 sink.frame(step, &frame)?;

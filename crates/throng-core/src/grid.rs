@@ -9,7 +9,9 @@
 
 use crate::agents::AgentColumns;
 use crate::math::abs_sq;
+use crate::select::{sort_short, SHORT};
 use glam::Vec2;
+use wide::f32x8;
 
 /// One agent as stored in the grid: everything another agent's ORCA line needs, so that the
 /// velocity stage reads neighbours from memory laid out in cell order rather than gathering
@@ -38,7 +40,7 @@ pub struct EntryExtra {
 }
 
 /// An agent neighbour found by a query.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
 pub struct AgentNeighbor {
     /// The ordering key: the bits of the squared distance above the insertion order.
     /// Squared distances are never negative, so their bit patterns order like the values,
@@ -61,6 +63,59 @@ fn key(dist_sq: f32, order: u32) -> u64 {
     ((dist_sq.to_bits() as u64) << 32) | order as u64
 }
 
+/// Working memory of [`Grid::k_nearest_with`], reused from one query to the next so that
+/// queries allocate nothing once it has grown.
+#[derive(Clone, Debug, Default)]
+pub struct QueryScratch {
+    /// Squared distances to the candidates of the 3 × 3 block, in entry order.
+    dist: Vec<f32>,
+    /// Entry of each candidate of the block.
+    entry: Vec<u32>,
+    /// Positions in `dist` of the candidates below the threshold.
+    picked: Vec<u32>,
+    /// Candidates of the general (unbounded) selection.
+    cand: Vec<AgentNeighbor>,
+    /// Squared distance to the k-th neighbour found by the previous query (0: none yet). A
+    /// neighbour in cell order usually has a similar one, so it seeds the next threshold.
+    last_kth: f32,
+}
+
+/// The `k` smallest of a short list of candidates, sorted, into `out` (empty): each is
+/// inserted into the sorted prefix, and once `k` are held only a smaller one than the
+/// `k`-th gets in. Fewer moves than sorting for the score or so of a typical query.
+#[inline(always)]
+fn smallest_k(cand: &[AgentNeighbor], k: usize, out: &mut Vec<AgentNeighbor>) {
+    let (head, tail) = cand.split_at(k.min(cand.len()));
+    for &c in head {
+        out.push(c);
+        let list = out.as_mut_slice();
+        let mut j = list.len() - 1;
+        while j > 0 && list[j - 1].key > c.key {
+            list[j] = list[j - 1];
+            j -= 1;
+        }
+        list[j] = c;
+    }
+    let list = out.as_mut_slice();
+    for &c in tail {
+        if c.key >= list[k - 1].key {
+            continue;
+        }
+        let mut j = k - 1;
+        while j > 0 && list[j - 1].key > c.key {
+            list[j] = list[j - 1];
+            j -= 1;
+        }
+        list[j] = c;
+    }
+}
+
+/// How far beyond the previous query's k-th squared distance the next query first looks.
+const GUESS_MARGIN: f32 = 1.3;
+
+/// Candidates whose distances are computed together (two SSE or one AVX register).
+const LANES: usize = 8;
+
 /// A uniform grid over the agents.
 #[derive(Clone, Debug, Default)]
 pub struct Grid {
@@ -73,6 +128,11 @@ pub struct Grid {
     /// cells `x0..=x1` of one row are one contiguous slice.
     cell_start: Vec<u32>,
     entries: Vec<GridEntry>,
+    /// Positions and insertion orders of the entries as separate columns, which the query
+    /// scans several candidates at a time.
+    xs: Vec<f32>,
+    ys: Vec<f32>,
+    orders: Vec<u32>,
     /// Column index of the agent of each entry.
     agent_of_entry: Vec<u32>,
     /// Entry of each agent (the inverse of `agent_of_entry`).
@@ -136,12 +196,13 @@ impl Grid {
         (((y - self.origin.y) * self.inv_cell) as i32).clamp(0, self.rows - 1)
     }
 
-    /// Rebuilds the grid from the agents' columns. `cell_hint` (m) is the largest cell
-    /// worth having (about half the neighbour distance); the cell shrinks towards the mean
-    /// agent spacing in dense crowds and grows in sparse worlds so that there are never
-    /// more than about four cells per agent. Reuses its buffers: no allocation once they
-    /// have grown to the agent count.
-    pub fn rebuild(&mut self, agents: &AgentColumns, cell_hint: f32) {
+    /// Rebuilds the grid from the agents' columns. `max_cell` (m) is the largest cell worth
+    /// having (the query range: a 3 × 3 block of such cells always holds every agent in
+    /// range); below it the cell is sized to hold about `per_cell` agents at the mean
+    /// density of the bounding box, and grows in sparse worlds so that there are never more
+    /// than about four cells per agent. Reuses its buffers: no allocation once they have
+    /// grown to the agent count.
+    pub fn rebuild(&mut self, agents: &AgentColumns, max_cell: f32, per_cell: f32) {
         let positions = &agents.position;
         let n = positions.len();
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
@@ -156,7 +217,7 @@ impl Grid {
         let extent = hi - lo;
         let count = n.max(1) as f32;
         let spacing = (extent.x * extent.y / count).sqrt();
-        let mut cell = (1.5 * spacing).min(cell_hint.max(1e-3));
+        let mut cell = (per_cell.max(0.01).sqrt() * spacing).min(max_cell.max(1e-3));
         cell = cell
             .max(extent.x.max(extent.y) / (4.0 * count))
             .max(1e-3 * (1.0 + extent.x.max(extent.y)));
@@ -197,6 +258,13 @@ impl Grid {
         }
         self.entries.clear();
         self.entries.resize(n, GridEntry::default());
+        // A lane of slack past the last entry, for the query's whole-lane distance loop.
+        self.xs.clear();
+        self.xs.resize(n + LANES, f32::INFINITY);
+        self.ys.clear();
+        self.ys.resize(n + LANES, f32::INFINITY);
+        self.orders.clear();
+        self.orders.resize(n, 0);
         self.agent_of_entry.clear();
         self.agent_of_entry.resize(n, 0);
         self.entry_of_agent.clear();
@@ -216,6 +284,9 @@ impl Grid {
                 radius: agents.radius[i],
                 order: agents.seq[i],
             };
+            self.xs[at] = position.x;
+            self.ys[at] = position.y;
+            self.orders[at] = agents.seq[i];
             self.agent_of_entry[at] = i as u32;
             self.entry_of_agent[i] = at as u32;
             self.extra[at] = EntryExtra {
@@ -237,7 +308,8 @@ impl Grid {
     /// The result does not depend on the order in which entries are visited, since the
     /// ordering key is total: it is exactly the `k` smallest keys within range.
     ///
-    /// Only agents whose layers meet `mask` are considered.
+    /// Only agents whose layers meet `mask` are considered. This form allocates its working
+    /// memory on each call; loops over many agents use [`Grid::k_nearest_with`].
     pub fn k_nearest(
         &self,
         me: u32,
@@ -246,10 +318,24 @@ impl Grid {
         mask: u32,
         out: &mut Vec<AgentNeighbor>,
     ) {
+        self.k_nearest_with(me, k, range_sq, mask, out, &mut QueryScratch::default());
+    }
+
+    /// [`Grid::k_nearest`] with reusable working memory. The result is the same whatever
+    /// `scratch` holds; consecutive entries queried with one scratch run fastest.
+    pub fn k_nearest_with(
+        &self,
+        me: u32,
+        k: usize,
+        range_sq: f32,
+        mask: u32,
+        out: &mut Vec<AgentNeighbor>,
+        scratch: &mut QueryScratch,
+    ) {
         if self.uses_layers {
-            self.k_nearest_in::<true>(me, k, range_sq, mask, out)
+            self.k_nearest_in::<true>(me, k, range_sq, mask, out, scratch)
         } else {
-            self.k_nearest_in::<false>(me, k, range_sq, mask, out)
+            self.k_nearest_in::<false>(me, k, range_sq, mask, out, scratch)
         }
     }
 
@@ -260,62 +346,199 @@ impl Grid {
         range_sq: f32,
         mask: u32,
         out: &mut Vec<AgentNeighbor>,
+        scratch: &mut QueryScratch,
     ) {
         out.clear();
         if k == 0 || self.entries.is_empty() || range_sq.is_nan() || range_sq <= 0.0 {
             return;
         }
-        let position = self.entries[me as usize].position;
+        let me_at = me as usize;
+        let position = Vec2::new(self.xs[me_at], self.ys[me_at]);
         let cx = self.col_of(position.x);
         let cy = self.row_of(position.y);
-        // Everything strictly inside the range, until k are known; then strictly before
-        // the k-th key.
-        let mut limit = key(range_sq, 0);
-        // First the 3 × 3 block around the agent: it usually holds the k nearest, so the
-        // search radius then shrinks to the k-th distance before the wider scan.
+        // First the 3 × 3 block around the agent, three contiguous runs of entries: the
+        // cells are sized so that it usually holds the k nearest.
         let (ax0, ax1) = ((cx - 1).max(0), (cx + 1).min(self.cols - 1));
         let (ay0, ay1) = ((cy - 1).max(0), (cy + 1).min(self.rows - 1));
-        // Nearest cells first (the agent's own, then its row, then the nearer row), so that
-        // few candidates have to be moved down the sorted list.
-        self.collect::<LAYERS>(cy, cx, cx, position, me, mask, k, &mut limit, out);
-        if ax0 < cx {
-            self.collect::<LAYERS>(cy, ax0, cx - 1, position, me, mask, k, &mut limit, out);
+        let mut runs = [(0usize, 0usize); 3];
+        let mut total = 0;
+        for (run, y) in runs.iter_mut().zip(ay0..=ay1) {
+            let row = (y * self.cols) as usize;
+            *run = (
+                self.cell_start[row + ax0 as usize] as usize,
+                self.cell_start[row + ax1 as usize + 1] as usize,
+            );
+            total += run.1 - run.0;
         }
-        if ax1 > cx {
-            self.collect::<LAYERS>(cy, cx + 1, ax1, position, me, mask, k, &mut limit, out);
+        let runs = &runs[..(ay1 - ay0 + 1) as usize];
+        if scratch.dist.len() < total + LANES {
+            scratch.dist.resize(total + LANES, 0.0);
+            scratch.entry.resize(total + LANES, 0);
+            scratch.picked.resize(total + LANES, 0);
         }
-        let below_first = position.y - (self.origin.y + cy as f32 * self.cell) < 0.5 * self.cell;
-        let rows = if below_first {
-            [cy - 1, cy + 1]
-        } else {
-            [cy + 1, cy - 1]
+        // Squared distances, a whole number of lanes at a time: the columns have a lane of
+        // slack past the last entry, and what a run computes past its end the next run
+        // overwrites.
+        let mut at = 0;
+        let (px, py) = (f32x8::splat(position.x), f32x8::splat(position.y));
+        for &(start, end) in runs {
+            let n = end - start;
+            let padded = n.div_ceil(LANES) * LANES;
+            let (xs, ys) = (
+                &self.xs[start..start + padded],
+                &self.ys[start..start + padded],
+            );
+            let dist = &mut scratch.dist[at..at + padded];
+            let entry = &mut scratch.entry[at..at + padded];
+            let chunks = dist.as_chunks_mut::<LANES>().0.iter_mut().zip(
+                xs.as_chunks::<LANES>()
+                    .0
+                    .iter()
+                    .zip(ys.as_chunks::<LANES>().0),
+            );
+            for (d, (x, y)) in chunks {
+                // Separate multiplies and adds, as the scalar expression: the same bits.
+                let (dx, dy) = (px - f32x8::new(*x), py - f32x8::new(*y));
+                *d = (dx * dx + dy * dy).to_array();
+            }
+            for (c, e) in entry.as_chunks_mut::<LANES>().0.iter_mut().enumerate() {
+                for (l, e) in e.iter_mut().enumerate() {
+                    *e = (start + c * LANES + l) as u32;
+                }
+            }
+            let dist = &mut dist[..n];
+            if LAYERS {
+                for (d, extra) in dist.iter_mut().zip(&self.extra[start..end]) {
+                    if extra.layer & mask == 0 {
+                        *d = f32::INFINITY;
+                    }
+                }
+            }
+            if (start..end).contains(&me_at) {
+                dist[me_at - start] = f32::INFINITY;
+            }
+            at += n;
+        }
+        let padded = total.div_ceil(LANES) * LANES;
+        scratch.dist[total..padded].fill(f32::INFINITY);
+        let lanes = &scratch.dist[..padded];
+        let lanes = lanes.as_chunks::<LANES>().0;
+        let below_mask = |chunk: &[f32; LANES], threshold: f32| {
+            f32x8::new(*chunk)
+                .simd_lt(f32x8::splat(threshold))
+                .to_bitmask()
         };
-        for y in rows {
-            if (ay0..=ay1).contains(&y) {
-                self.collect::<LAYERS>(y, ax0, ax1, position, me, mask, k, &mut limit, out);
+        let below = |threshold: f32| {
+            lanes
+                .iter()
+                .map(|c| below_mask(c, threshold).count_ones())
+                .sum::<u32>() as usize
+        };
+        let dist = &scratch.dist[..total];
+        let entry = &scratch.entry[..total];
+        // The threshold a candidate must be below: first a little beyond the previous
+        // query's k-th distance; the whole range if fewer than k pass; smaller (counts
+        // grow with the area, the squared distance) if so many pass that they would not fit
+        // the sorting network.
+        let mut threshold = if scratch.last_kth > 0.0 {
+            (GUESS_MARGIN * scratch.last_kth).min(range_sq)
+        } else {
+            range_sq
+        };
+        let mut count = below(threshold);
+        if count < k && threshold < range_sq {
+            threshold = range_sq;
+            count = below(threshold);
+        }
+        if count > SHORT && k < SHORT {
+            let smaller = threshold * (k + 2) as f32 / count as f32;
+            let fewer = below(smaller);
+            if fewer >= k {
+                threshold = smaller;
+                count = fewer;
             }
         }
-        // Done if nothing outside the block can be nearer than the k-th found: the block
+        // The candidates below it, without a branch per candidate.
+        let picked = &mut scratch.picked[..padded];
+        let mut kept = 0;
+        for (c, chunk) in lanes.iter().enumerate() {
+            let mut bits = below_mask(chunk, threshold);
+            while bits != 0 {
+                picked[kept] = (c * LANES) as u32 + bits.trailing_zeros();
+                kept += 1;
+                bits &= bits - 1;
+            }
+        }
+        debug_assert_eq!(kept, count);
+        let picked = &picked[..kept];
+        let sorted = kept <= SHORT && {
+            // Sort by (distance², position among the candidates), then check that no two
+            // distances tie where the insertion order would decide.
+            let mut keys = [0u64; SHORT];
+            for (key, &j) in keys.iter_mut().zip(picked) {
+                *key = ((dist[j as usize].to_bits() as u64) << 32) | j as u64;
+            }
+            sort_short(&mut keys, kept);
+            let take = kept.min(k);
+            let looked = (take + 1).min(kept);
+            let ties = keys[..looked].windows(2).any(|w| w[0] >> 32 == w[1] >> 32);
+            if !ties {
+                for &key in &keys[..take] {
+                    let e = entry[(key & 0xffff_ffff) as usize];
+                    out.push(AgentNeighbor {
+                        key: (key & !0xffff_ffff) | self.orders[e as usize] as u64,
+                        entry: e,
+                    });
+                }
+            }
+            !ties
+        };
+        if !sorted {
+            let cand = &mut scratch.cand;
+            cand.clear();
+            cand.extend(picked.iter().map(|&j| {
+                let e = entry[j as usize];
+                AgentNeighbor {
+                    key: key(dist[j as usize], self.orders[e as usize]),
+                    entry: e,
+                }
+            }));
+            if kept > 4 * k + 16 {
+                cand.select_nth_unstable(k - 1);
+                cand.truncate(k);
+                cand.sort_unstable();
+                out.extend_from_slice(cand);
+            } else {
+                smallest_k(cand, k, out);
+            }
+        }
+        // Everything strictly inside the range, until k are known; then strictly before
+        // the k-th key.
+        let mut limit = if out.len() == k {
+            out[k - 1].key
+        } else {
+            key(range_sq, 0)
+        };
+        scratch.last_kth = f32::from_bits((limit >> 32) as u32);
+        // Done if nothing outside the block can be nearer than the limit: the block
         // reaches one cell plus the agent's distance to its own cell's nearest side beyond
         // it in every direction (where the grid continues).
-        if out.len() == k {
-            let lo = self.origin + Vec2::new(cx as f32, cy as f32) * self.cell;
-            let inner = position - lo;
-            let reach = |has_more: bool, gap: f32| {
-                if has_more {
-                    self.cell + gap
-                } else {
-                    f32::INFINITY
-                }
-            };
-            let clear = reach(cx > 0, inner.x)
-                .min(reach(cx < self.cols - 1, self.cell - inner.x))
-                .min(reach(cy > 0, inner.y))
-                .min(reach(cy < self.rows - 1, self.cell - inner.y))
-                * (1.0 - 1e-5);
-            if clear * clear > f32::from_bits((limit >> 32) as u32) {
-                return;
+        let lo = self.origin + Vec2::new(cx as f32, cy as f32) * self.cell;
+        let inner = position - lo;
+        let reach = |has_more: bool, gap: f32| {
+            if has_more {
+                self.cell + gap
+            } else {
+                f32::INFINITY
             }
+        };
+        let clear = reach(cx > 0, inner.x)
+            .min(reach(cx < self.cols - 1, self.cell - inner.x))
+            .min(reach(cy > 0, inner.y))
+            .min(reach(cy < self.rows - 1, self.cell - inner.y))
+            * (1.0 - 1e-5);
+        if clear * clear > f32::from_bits((limit >> 32) as u32) {
+            return;
         }
         // Then rows outwards from the agent's, each over the columns the search circle
         // reaches, skipping the block already scanned. The margins keep rounding from
@@ -433,8 +656,12 @@ impl Grid {
         let row = (y * self.cols) as usize;
         let start = self.cell_start[row + x0 as usize] as usize;
         let end = self.cell_start[row + x1 as usize + 1] as usize;
-        for (e, entry) in self.entries[start..end].iter().enumerate() {
-            let key = key(abs_sq(position - entry.position), entry.order);
+        let candidates = self.xs[start..end]
+            .iter()
+            .zip(&self.ys[start..end])
+            .zip(&self.orders[start..end]);
+        for (e, ((&x, &y), &order)) in candidates.enumerate() {
+            let key = key(abs_sq(position - Vec2::new(x, y)), order);
             if key >= *limit {
                 continue;
             }
@@ -491,17 +718,23 @@ mod tests {
         for (i, p) in points.iter().enumerate() {
             agents.push(*p, &crate::AgentParams::default(), seq[i], i as u32);
         }
-        let mut grid = Grid::new();
-        grid.rebuild(&agents, range / 2.0);
-        let mut out = Vec::new();
-        for e in 0..points.len() as u32 {
-            let i = grid.agent_of_entry()[e as usize] as usize;
-            grid.k_nearest(e, k, range * range, u32::MAX, &mut out);
-            let got: Vec<u32> = out
-                .iter()
-                .map(|n| grid.agent_of_entry()[n.entry as usize])
-                .collect();
-            assert_eq!(got, brute(points, i, k, range * range, &seq), "agent {i}");
+        // Cells from a fraction of an agent to many agents each, so that both the block
+        // and the wider scan decide results.
+        for per_cell in [0.3, 2.25, 4.0, 30.0] {
+            let mut grid = Grid::new();
+            grid.rebuild(&agents, range, per_cell);
+            let mut out = Vec::new();
+            let mut scratch = QueryScratch::default();
+            for e in 0..points.len() as u32 {
+                let i = grid.agent_of_entry()[e as usize] as usize;
+                grid.k_nearest_with(e, k, range * range, u32::MAX, &mut out, &mut scratch);
+                let got: Vec<u32> = out
+                    .iter()
+                    .map(|n| grid.agent_of_entry()[n.entry as usize])
+                    .collect();
+                let want = brute(points, i, k, range * range, &seq);
+                assert_eq!(got, want, "agent {i}, {per_cell} per cell");
+            }
         }
     }
 

@@ -45,6 +45,7 @@ pub mod obstacles;
 pub mod orca;
 pub mod params;
 pub mod pipeline;
+mod select;
 pub mod separation;
 pub mod world;
 

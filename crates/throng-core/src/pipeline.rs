@@ -5,7 +5,7 @@
 //! set is defined by a total order, so the result is the same on any number of threads.
 
 use crate::agents::AgentColumns;
-use crate::grid::{AgentNeighbor, Grid};
+use crate::grid::{AgentNeighbor, Grid, QueryScratch};
 use crate::lp::solve_velocity;
 use crate::math::Line;
 use crate::obstacles::ObstacleSet;
@@ -28,6 +28,8 @@ pub struct Scratch {
     pub lines: Vec<Line>,
     /// Projected lines of the fallback linear program.
     pub projected: Vec<Line>,
+    /// Working memory of the neighbour query.
+    pub query: QueryScratch,
 }
 
 thread_local! {
@@ -53,8 +55,18 @@ pub fn responsibility(mine: f32, theirs: f32) -> f32 {
 /// Stage 1: rebuilds the neighbour grid from the current positions.
 pub fn rebuild_index(agents: &AgentColumns, grid: &mut Grid) {
     let widest = agents.neighbor_dist.iter().fold(0.0f32, |m, d| m.max(*d));
-    grid.rebuild(agents, (0.5 * widest).max(1e-3));
+    let most = agents.max_neighbors.iter().fold(0, |m, k| m.max(*k));
+    grid.rebuild(agents, widest, cell_occupancy(most as usize));
 }
+
+/// Agents per grid cell for queries of `k` neighbours: a 3 × 3 block of cells then usually
+/// holds the `k` nearest (at uniform density they lie within `sqrt(k / π)` spacings) with
+/// a margin, and few candidates beyond them.
+pub fn cell_occupancy(k: usize) -> f32 {
+    (OCCUPANCY_MARGIN * k as f32 / std::f32::consts::PI).max(1.0)
+}
+
+const OCCUPANCY_MARGIN: f32 = 1.3;
 
 /// Finds the agent and obstacle neighbours of the agent at grid entry `e` into `scratch`.
 pub fn find_neighbors(
@@ -70,12 +82,13 @@ pub fn find_neighbors(
     obstacles.neighbors(position, range * range, &mut scratch.obstacle_neighbors);
     let k = agents.max_neighbors[i] as usize;
     let dist = agents.neighbor_dist[i];
-    grid.k_nearest(
+    grid.k_nearest_with(
         e as u32,
         k,
         dist * dist,
         agents.avoid_mask[i],
         &mut scratch.agent_neighbors,
+        &mut scratch.query,
     );
 }
 

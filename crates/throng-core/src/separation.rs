@@ -59,7 +59,7 @@ pub fn separate_overlaps(
         return false;
     }
     let widest = agents.radius.iter().fold(0.0f32, |m, r| m.max(*r));
-    grid.rebuild(agents, 2.0 * widest);
+    grid.rebuild(agents, 2.0 * widest, 2.25);
 
     // Detection, in parallel: which agents overlap anyone?
     scratch.overlapping.clear();

@@ -141,7 +141,7 @@ impl SqliteSink {
 
 impl FrameSink for SqliteSink {
     fn frame(&mut self, step: u64, agents: &[FrameAgent]) -> io::Result<()> {
-        if step % self.record_every != 0 {
+        if !step.is_multiple_of(self.record_every) {
             return Ok(());
         }
         let frame = (step / self.record_every) as i64;
