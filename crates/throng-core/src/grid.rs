@@ -141,7 +141,12 @@ pub struct Grid {
     /// Whether any agent uses layers other than the default (all in layer 1, avoiding all).
     uses_layers: bool,
     cell_of: Vec<u32>,
+    /// See [`Grid::moved`].
+    moved: f32,
 }
+
+/// Entries per parallel task of [`Grid::advance`].
+const ADVANCE_CHUNK: usize = 2048;
 
 impl Grid {
     /// An empty grid.
@@ -174,10 +179,55 @@ impl Grid {
         &self.entry_of_agent
     }
 
-    /// Entries in cell order, for in-place position updates by the separation stage (the
-    /// cell assignment is not updated: queries after such updates need a margin).
-    pub(crate) fn entries_mut(&mut self) -> &mut [GridEntry] {
-        &mut self.entries
+    /// The farthest any entry has moved since the rebuild, m: [`Grid::for_each_within`]
+    /// widens its cell range by it, so moved entries are still found where they are now.
+    /// (The k-nearest query reads the positions of the rebuild.)
+    pub fn moved(&self) -> f32 {
+        self.moved
+    }
+
+    /// Moves every entry by its new velocity, `p += v * dt` (the same arithmetic as the
+    /// agents' columns), and records the displacement; in parallel unless `serial`.
+    pub(crate) fn advance(&mut self, new_velocity: &[Vec2], time_step: f32, serial: bool) {
+        let (xs, ys) = (&self.xs, &self.ys);
+        let chunk = |(c, (entries, velocity)): (usize, (&mut [GridEntry], &[Vec2]))| {
+            let mut far = 0.0f32;
+            for (k, (entry, &v)) in entries.iter_mut().zip(velocity).enumerate() {
+                entry.velocity = v;
+                entry.position += v * time_step;
+                let e = c * ADVANCE_CHUNK + k;
+                far = far.max(abs_sq(entry.position - Vec2::new(xs[e], ys[e])));
+            }
+            far
+        };
+        let entries = &mut self.entries;
+        let far_sq = if serial {
+            entries
+                .chunks_mut(ADVANCE_CHUNK)
+                .zip(new_velocity.chunks(ADVANCE_CHUNK))
+                .enumerate()
+                .map(chunk)
+                .fold(0.0, f32::max)
+        } else {
+            use rayon::prelude::*;
+            entries
+                .par_chunks_mut(ADVANCE_CHUNK)
+                .zip(new_velocity.par_chunks(ADVANCE_CHUNK))
+                .enumerate()
+                .map(chunk)
+                .reduce(|| 0.0, f32::max)
+        };
+        self.moved = self.moved.max(far_sq.sqrt() * (1.0 + 1e-5));
+    }
+
+    /// Moves entry `e` by `step` (the separation stage's pushes) and records the
+    /// displacement.
+    pub(crate) fn nudge(&mut self, e: u32, step: Vec2) {
+        let e = e as usize;
+        let entry = &mut self.entries[e];
+        entry.position += step;
+        let far = abs_sq(entry.position - Vec2::new(self.xs[e], self.ys[e])).sqrt();
+        self.moved = self.moved.max(far * (1.0 + 1e-5));
     }
 
     /// Priority and layers of each entry.
@@ -241,6 +291,7 @@ impl Grid {
             cell = (cell * 1.25).min(f32::MAX);
         }
         self.origin = lo;
+        self.moved = 0.0;
         self.cell = cell;
         self.inv_cell = 1.0 / cell;
 
@@ -451,11 +502,22 @@ impl Grid {
             count = below(threshold);
         }
         if count > SHORT && k < SHORT {
-            let smaller = threshold * (k + 2) as f32 / count as f32;
-            let fewer = below(smaller);
-            if fewer >= k {
-                threshold = smaller;
-                count = fewer;
+            // First a guess from the density, then a few bisections between a threshold
+            // that keeps too few and one that keeps too many.
+            let (mut few, mut many) = (0.0, threshold);
+            let mut trial = threshold * (k + 2) as f32 / count as f32;
+            for _ in 0..4 {
+                let c = below(trial);
+                if c > SHORT {
+                    many = trial;
+                } else if c >= k {
+                    threshold = trial;
+                    count = c;
+                    break;
+                } else {
+                    few = trial;
+                }
+                trial = 0.5 * (few + many);
             }
         }
         // The candidates below it, without a branch per candidate.
@@ -606,13 +668,13 @@ impl Grid {
     }
 
     /// Calls `f(entry, distance²)` for every other entry closer to entry `me` than
-    /// `radius` (m), in cell order.
+    /// `radius` (m), in cell order, at the entries' current positions.
     pub fn for_each_within(&self, me: u32, radius: f32, mut f: impl FnMut(u32, f32)) {
         if self.entries.is_empty() {
             return;
         }
         let position = self.entries[me as usize].position;
-        let reach = radius * (1.0 + 1e-5);
+        let reach = (radius + self.moved) * (1.0 + 1e-5);
         let (x0, x1) = (
             self.col_of(position.x - reach),
             self.col_of(position.x + reach),

@@ -7,7 +7,7 @@
 use crate::agents::AgentColumns;
 use crate::grid::{AgentNeighbor, Grid, QueryScratch};
 use crate::lp::solve_velocity;
-use crate::math::Line;
+use crate::math::{abs_sq, dot, Line};
 use crate::obstacles::ObstacleSet;
 use crate::orca::{agent_line, obstacle_lines, AgentState, OtherAgent};
 use crate::params::StepParams;
@@ -158,13 +158,70 @@ pub fn solve_agent(
         // encounter then both keep right and pass instead of stopping face to face.
         pref += params.right_bias * Vec2::new(pref.y, -pref.x);
     }
-    solve_velocity(
+    let velocity = solve_velocity(
         &scratch.lines,
         num_obst_lines,
         agents.max_speed[i],
         pref,
         &mut scratch.projected,
-    )
+    );
+    if params.rvo2_compatible || scratch.obstacle_neighbors.is_empty() {
+        velocity
+    } else {
+        keep_off_obstacles(
+            &me,
+            velocity,
+            params.time_step,
+            obstacles,
+            &scratch.obstacle_neighbors,
+        )
+    }
+}
+
+/// Throng mode: corrects a velocity that would end the step nearer to an obstacle edge than
+/// the agent's radius (or, if it already is nearer, nearer than now). ORCA's obstacle
+/// half-planes hold to first order only: an agent rounding a corner tangentially can cut
+/// into it by millimetres, and RVO2 never pushes it back out. The corrected end point is
+/// moved out along each offending edge's normal, twice over so that corners settle.
+fn keep_off_obstacles(
+    me: &AgentState,
+    velocity: Vec2,
+    time_step: f32,
+    obstacles: &ObstacleSet,
+    near: &[(f32, u32)],
+) -> Vec2 {
+    let vertices = obstacles.vertices();
+    let mut end = me.position + velocity * time_step;
+    let mut corrected = false;
+    for _ in 0..2 {
+        for &(dist_sq_now, v) in near {
+            let edge = &vertices[v as usize];
+            let (a, b) = (edge.point, vertices[edge.next as usize].point);
+            let allowed = me.radius.min(dist_sq_now.sqrt());
+            let ab = b - a;
+            let t = (dot(end - a, ab) / abs_sq(ab)).clamp(0.0, 1.0);
+            let closest = a + ab * t;
+            let away = end - closest;
+            let dist_sq = abs_sq(away);
+            if dist_sq >= allowed * allowed {
+                continue;
+            }
+            let dist = dist_sq.sqrt();
+            // Out of the edge's outer side (the agent is right of it), or straight away.
+            let normal = if dist > 0.0 {
+                away * (1.0 / dist)
+            } else {
+                Vec2::new(edge.unit_dir.y, -edge.unit_dir.x)
+            };
+            end = closest + normal * allowed;
+            corrected = true;
+        }
+    }
+    if corrected {
+        (end - me.position) * (1.0 / time_step)
+    } else {
+        velocity
+    }
 }
 
 /// Stage 2: the new velocity of every agent, in grid-entry order, into `out`; in
@@ -204,7 +261,7 @@ pub fn compute_velocities(
 /// `p += v * dt`; in parallel above [`StepParams::serial_below`] agents.
 pub fn integrate(
     agents: &mut AgentColumns,
-    grid: &Grid,
+    grid: &mut Grid,
     new_velocity: &[Vec2],
     params: &StepParams,
 ) {
@@ -233,6 +290,9 @@ pub fn integrate(
             .enumerate()
             .for_each(chunk);
     }
+    // The grid's entries move too, so that the separation stage can query it at the new
+    // positions without a rebuild.
+    grid.advance(new_velocity, time_step, serial);
 }
 
 /// One whole step: the stages in order. In Throng mode, overlap separation follows the

@@ -2,10 +2,11 @@
 //! overlap are pushed apart, never into an obstacle.
 //!
 //! ORCA only guarantees collision-free motion to first order and within its time step; at
-//! RVO2's large time steps dense crowds overlap by a fifth of a radius. This stage rebuilds
-//! the grid on the new positions and finds, in parallel, every agent that overlaps another.
-//! If any do, it projects each overlapping pair apart (each agent moving by its priority
-//! share of the overlap, as in the half-planes) in rounds of over-relaxed Gauss–Seidel sweeps over the
+//! RVO2's large time steps dense crowds overlap by a fifth of a radius. This stage queries
+//! the step's grid, whose entries the integration moved to the new positions (no second
+//! rebuild), and finds, in parallel, every agent that overlaps another. If any do, it
+//! projects each overlapping pair apart (each agent moving by its priority share of the
+//! overlap, as in the half-planes) in rounds of over-relaxed Gauss–Seidel sweeps over the
 //! agents involved, in grid order. The sweeps run on one thread in a fixed order, so the
 //! result does not depend on the number of threads; a crowd without overlaps pays only the
 //! parallel detection.
@@ -58,8 +59,9 @@ pub fn separate_overlaps(
     if n < 2 || params.separation_passes == 0 {
         return false;
     }
+    // The grid of this step, its entries moved to the new positions: its queries widen by
+    // how far they moved.
     let widest = agents.radius.iter().fold(0.0f32, |m, r| m.max(*r));
-    grid.rebuild(agents, 2.0 * widest, 2.25);
 
     // Detection, in parallel: which agents overlap anyone?
     scratch.overlapping.clear();
@@ -107,14 +109,13 @@ pub fn separate_overlaps(
     // Gauss–Seidel sweeps over the agents involved, on the grid's own copy of the positions.
     scratch.stamp.clear();
     scratch.stamp.resize(n, 0);
-    let mut drift = 0.0f32;
     let mut moved = false;
     for sweep in 1..=params.separation_passes {
         scratch.next.clear();
         let mut worst = 0.0f32;
         for a in 0..scratch.active.len() {
             let e = scratch.active[a];
-            let reach = grid.entries()[e as usize].radius + widest + 2.0 * drift;
+            let reach = grid.entries()[e as usize].radius + widest;
             scratch.near.clear();
             grid.for_each_within(e, reach, |j, _| scratch.near.push(j));
             for &j in &scratch.near {
@@ -177,10 +178,8 @@ pub fn separate_overlaps(
                     }
                     (false, false) => continue,
                 };
-                let entries = grid.entries_mut();
-                entries[e as usize].position += step_i;
-                entries[j as usize].position += step_j;
-                drift = drift.max(abs_sq(step_i).sqrt()).max(abs_sq(step_j).sqrt());
+                grid.nudge(e, step_i);
+                grid.nudge(j, step_j);
                 moved = true;
                 for x in [e, j] {
                     if scratch.stamp[x as usize] != sweep {

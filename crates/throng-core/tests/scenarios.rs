@@ -267,3 +267,54 @@ fn agents_outside_the_avoid_mask_are_ignored() {
     assert!(run(1) < 1e-3, "A avoided an agent outside its mask");
     assert!(run(u32::MAX) > 1.0, "A did not avoid an agent in its mask");
 }
+
+/// An agent that reaches a block's corner exactly at contact distance, pressing up and to
+/// the right past it (a state from RVO2's Blocks): `(worst penetration, final position)`.
+fn press_past_a_corner(params: StepParams) -> (f32, Vec2) {
+    let mut w = World::new(params).unwrap();
+    w.set_agent_defaults(AgentParams {
+        radius: 2.0,
+        max_speed: 2.0,
+        neighbor_dist: 15.0,
+        max_neighbors: 10,
+        time_horizon: 5.0,
+        time_horizon_obst: 5.0,
+    })
+    .unwrap();
+    w.add_obstacle(
+        &[
+            Vec2::new(10.0, -40.0),
+            Vec2::new(40.0, -40.0),
+            Vec2::new(40.0, -10.0),
+            Vec2::new(10.0, -10.0),
+        ],
+        ObstacleKind::Solid,
+    )
+    .unwrap();
+    let a = w.add_agent(Vec2::new(9.99655, -42.0)).unwrap();
+    w.set_velocity(a, Vec2::new(0.026431315, -0.000092110364))
+        .unwrap();
+    run_near_obstacles(&mut w, a, Vec2::new(55.0, 95.0), 40)
+}
+
+#[test]
+fn an_agent_pressing_past_a_corner_does_not_cut_into_it() {
+    // RVO2 itself (checked through its Python binding, same start) cuts 0.2375 m into the
+    // block and ends at (13.027955, -41.762486); RVO2 mode does the same.
+    let (worst, end) = press_past_a_corner(StepParams::rvo2(0.25));
+    assert!(
+        (worst - 0.2375).abs() < 1e-3,
+        "RVO2 mode penetrates {worst}"
+    );
+    assert!(
+        end.distance(Vec2::new(13.027955, -41.762486)) < 1e-4,
+        "{end}"
+    );
+    // Throng mode stays out and still slides along the block.
+    let (worst, end) = press_past_a_corner(StepParams {
+        time_step: 0.25,
+        ..StepParams::default()
+    });
+    assert!(worst < 1e-3, "entered the block by {worst}");
+    assert!(end.x > 12.0, "stopped at {end}");
+}
