@@ -116,6 +116,28 @@ const GUESS_MARGIN: f32 = 1.3;
 /// Candidates whose distances are computed together (two SSE or one AVX register).
 const LANES: usize = 8;
 
+/// The number of set bits of each 4-bit mask (without relying on a popcount instruction,
+/// which the baseline x86-64 target lacks).
+const PACKED_LEN: [u8; 16] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
+
+/// For each 4-bit mask, the positions of its set bits, packed to the front.
+const PACKED: [[u32; 4]; 16] = {
+    let mut table = [[0u32; 4]; 16];
+    let mut mask = 0;
+    while mask < 16 {
+        let (mut bit, mut at) = (0, 0);
+        while bit < 4 {
+            if mask >> bit & 1 == 1 {
+                table[mask][at] = bit as u32;
+                at += 1;
+            }
+            bit += 1;
+        }
+        mask += 1;
+    }
+    table
+};
+
 /// A uniform grid over the agents.
 #[derive(Clone, Debug, Default)]
 pub struct Grid {
@@ -479,11 +501,13 @@ impl Grid {
                 .simd_lt(f32x8::splat(threshold))
                 .to_bitmask()
         };
+        // Counted in the lanes (1.0 per candidate below) and summed once.
         let below = |threshold: f32| {
-            lanes
-                .iter()
-                .map(|c| below_mask(c, threshold).count_ones())
-                .sum::<u32>() as usize
+            let (limit, one) = (f32x8::splat(threshold), f32x8::splat(1.0));
+            let counts = lanes.iter().fold(f32x8::ZERO, |n, c| {
+                n + (f32x8::new(*c).simd_lt(limit) & one)
+            });
+            counts.reduce_add() as usize
         };
         let dist = &scratch.dist[..total];
         let entry = &scratch.entry[..total];
@@ -524,11 +548,15 @@ impl Grid {
         let picked = &mut scratch.picked[..padded];
         let mut kept = 0;
         for (c, chunk) in lanes.iter().enumerate() {
-            let mut bits = below_mask(chunk, threshold);
-            while bits != 0 {
-                picked[kept] = (c * LANES) as u32 + bits.trailing_zeros();
-                kept += 1;
-                bits &= bits - 1;
+            let bits = below_mask(chunk, threshold);
+            // Four lanes at a time through a table of their packed positions: no branch.
+            for half in 0..2 {
+                let nibble = ((bits >> (4 * half)) & 0xf) as usize;
+                let base = (c * LANES + 4 * half) as u32;
+                for (slot, &lane) in picked[kept..kept + 4].iter_mut().zip(&PACKED[nibble]) {
+                    *slot = base + lane;
+                }
+                kept += PACKED_LEN[nibble] as usize;
             }
         }
         debug_assert_eq!(kept, count);
