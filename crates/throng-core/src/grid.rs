@@ -11,6 +11,7 @@ use crate::agents::AgentColumns;
 use crate::math::abs_sq;
 use crate::select::{sort_short, SHORT};
 use glam::Vec2;
+use rayon::prelude::*;
 use wide::f32x8;
 
 /// One agent as stored in the grid: everything another agent's ORCA line needs, so that the
@@ -167,6 +168,12 @@ pub struct Grid {
     moved: f32,
 }
 
+/// Grids of fewer agents are rebuilt on the calling thread.
+const PARALLEL_REBUILD: usize = 4096;
+
+/// Agents per parallel task of the rebuild.
+const REBUILD_CHUNK: usize = 8192;
+
 /// Entries per parallel task of [`Grid::advance`].
 const ADVANCE_CHUNK: usize = 2048;
 
@@ -231,7 +238,6 @@ impl Grid {
                 .map(chunk)
                 .fold(0.0, f32::max)
         } else {
-            use rayon::prelude::*;
             entries
                 .par_chunks_mut(ADVANCE_CHUNK)
                 .zip(new_velocity.par_chunks(ADVANCE_CHUNK))
@@ -277,11 +283,27 @@ impl Grid {
     pub fn rebuild(&mut self, agents: &AgentColumns, max_cell: f32, per_cell: f32) {
         let positions = &agents.position;
         let n = positions.len();
-        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-        for p in positions.iter().filter(|p| p.is_finite()) {
-            lo = lo.min(*p);
-            hi = hi.max(*p);
-        }
+        let serial = n < PARALLEL_REBUILD;
+        // Minimum and maximum are exact whatever the order, so the parallel bounds equal
+        // the serial ones.
+        let bounds = |(lo, hi): (Vec2, Vec2), p: &Vec2| {
+            // A select rather than a branch, so that the loop vectorises.
+            let finite = p.is_finite();
+            let (low, high) = (
+                if finite { *p } else { Vec2::INFINITY },
+                if finite { *p } else { Vec2::NEG_INFINITY },
+            );
+            (lo.min(low), hi.max(high))
+        };
+        let empty = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        let (mut lo, mut hi) = if serial {
+            positions.iter().fold(empty, bounds)
+        } else {
+            positions
+                .par_chunks(REBUILD_CHUNK)
+                .map(|chunk| chunk.iter().fold(empty, bounds))
+                .reduce(|| empty, |a, b| (a.0.min(b.0), a.1.max(b.1)))
+        };
         if !lo.is_finite() {
             lo = Vec2::ZERO;
             hi = Vec2::ZERO;
@@ -321,58 +343,101 @@ impl Grid {
         self.cell_start.clear();
         self.cell_start.resize(cells + 1, 0);
         self.cell_of.clear();
-        for p in positions {
-            let c = (self.row_of(p.y) * self.cols + self.col_of(p.x)) as u32;
-            self.cell_of.push(c);
+        self.cell_of.resize(n, 0);
+        {
+            let mut out = std::mem::take(&mut self.cell_of);
+            let grid = &*self;
+            let cell_of = |p: &Vec2| (grid.row_of(p.y) * grid.cols + grid.col_of(p.x)) as u32;
+            let chunk = |(out, positions): (&mut [u32], &[Vec2])| {
+                out.iter_mut()
+                    .zip(positions)
+                    .for_each(|(c, p)| *c = cell_of(p));
+            };
+            if serial {
+                chunk((&mut out, positions));
+            } else {
+                out.par_chunks_mut(REBUILD_CHUNK)
+                    .zip(positions.par_chunks(REBUILD_CHUNK))
+                    .for_each(chunk);
+            }
+            self.cell_of = out;
+        }
+        for &c in &self.cell_of {
             self.cell_start[c as usize + 1] += 1;
         }
         for c in 0..cells {
             self.cell_start[c + 1] += self.cell_start[c];
         }
-        self.entries.clear();
+        // Every element below is overwritten, so the buffers only change length (no
+        // clearing pass). The position columns have a lane of slack past the last entry,
+        // for the query's whole-lane distance loop (its value never matters).
         self.entries.resize(n, GridEntry::default());
-        // A lane of slack past the last entry, for the query's whole-lane distance loop.
-        self.xs.clear();
         self.xs.resize(n + LANES, f32::INFINITY);
-        self.ys.clear();
         self.ys.resize(n + LANES, f32::INFINITY);
-        self.orders.clear();
         self.orders.resize(n, 0);
-        self.agent_of_entry.clear();
         self.agent_of_entry.resize(n, 0);
-        self.entry_of_agent.clear();
         self.entry_of_agent.resize(n, 0);
-        self.extra.clear();
         self.extra.resize(n, EntryExtra::default());
-        self.uses_layers = agents.layer.iter().any(|&l| l != 1)
-            || agents.avoid_mask.iter().any(|&m| m != u32::MAX);
-        // Stable placement: within a cell, entries keep column order. `cell_start[c]` is
-        // used as the running insertion point and restored afterwards.
-        for (i, &position) in positions.iter().enumerate() {
-            let c = self.cell_of[i] as usize;
-            let at = self.cell_start[c] as usize;
-            self.entries[at] = GridEntry {
-                position,
-                velocity: agents.velocity[i],
-                radius: agents.radius[i],
-                order: agents.seq[i],
-            };
-            self.xs[at] = position.x;
-            self.ys[at] = position.y;
-            self.orders[at] = agents.seq[i];
-            self.agent_of_entry[at] = i as u32;
-            self.entry_of_agent[i] = at as u32;
-            self.extra[at] = EntryExtra {
-                priority: agents.priority[i],
-                layer: agents.layer[i],
-                avoid_mask: agents.avoid_mask[i],
-            };
-            self.cell_start[c] += 1;
+        self.uses_layers = if serial {
+            agents.layer.iter().any(|&l| l != 1) || agents.avoid_mask.iter().any(|&m| m != !0)
+        } else {
+            agents.layer.par_iter().any(|&l| l != 1)
+                || agents.avoid_mask.par_iter().any(|&m| m != !0)
+        };
+        // Stable placement: within a cell, entries keep column order. Only the indices are
+        // placed one agent after another (`cell_start[c]` is the running insertion point,
+        // restored afterwards); the entries are then gathered in parallel.
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let at = self.cell_start[c as usize];
+            self.entry_of_agent[i] = at;
+            self.agent_of_entry[at as usize] = i as u32;
+            self.cell_start[c as usize] = at + 1;
         }
         for c in (1..=cells).rev() {
             self.cell_start[c] = self.cell_start[c - 1];
         }
         self.cell_start[0] = 0;
+        let gather = |(entry, extra, &i): (&mut GridEntry, &mut EntryExtra, &u32)| {
+            let i = i as usize;
+            *entry = GridEntry {
+                position: positions[i],
+                velocity: agents.velocity[i],
+                radius: agents.radius[i],
+                order: agents.seq[i],
+            };
+            *extra = EntryExtra {
+                priority: agents.priority[i],
+                layer: agents.layer[i],
+                avoid_mask: agents.avoid_mask[i],
+            };
+        };
+        let columns = |((x, y), (order, entry)): ((&mut f32, &mut f32), (&mut u32, &GridEntry))| {
+            (*x, *y, *order) = (entry.position.x, entry.position.y, entry.order);
+        };
+        let (xs, ys) = (&mut self.xs[..n], &mut self.ys[..n]);
+        if serial {
+            self.entries
+                .iter_mut()
+                .zip(self.extra.iter_mut())
+                .zip(&self.agent_of_entry)
+                .for_each(|((a, b), c)| gather((a, b, c)));
+            xs.iter_mut()
+                .zip(ys.iter_mut())
+                .zip(self.orders.iter_mut().zip(&self.entries))
+                .for_each(columns);
+        } else {
+            self.entries
+                .par_iter_mut()
+                .with_min_len(REBUILD_CHUNK)
+                .zip(self.extra.par_iter_mut())
+                .zip(self.agent_of_entry.par_iter())
+                .for_each(|((a, b), c)| gather((a, b, c)));
+            xs.par_iter_mut()
+                .with_min_len(REBUILD_CHUNK)
+                .zip(ys.par_iter_mut())
+                .zip(self.orders.par_iter_mut().zip(self.entries.par_iter()))
+                .for_each(columns);
+        }
     }
 
     /// The `k` nearest agents to entry `me` closer than `sqrt(range_sq)`, ordered by
