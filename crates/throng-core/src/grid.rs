@@ -166,6 +166,10 @@ pub struct Grid {
     cell_of: Vec<u32>,
     /// See [`Grid::moved`].
     moved: f32,
+    /// The displacement bound when [`Grid::advance`] last ran.
+    advanced: f32,
+    /// Radius of each entry, with a lane of slack like the positions.
+    radii: Vec<f32>,
 }
 
 /// Grids of fewer agents are rebuilt on the calling thread.
@@ -216,36 +220,38 @@ impl Grid {
     }
 
     /// Moves every entry by its new velocity, `p += v * dt` (the same arithmetic as the
-    /// agents' columns), and records the displacement; in parallel unless `serial`.
+    /// agents' columns), position columns included, and records the displacement; in
+    /// parallel unless `serial`. The k-nearest query needs a rebuild after this.
     pub(crate) fn advance(&mut self, new_velocity: &[Vec2], time_step: f32, serial: bool) {
-        let (xs, ys) = (&self.xs, &self.ys);
-        let chunk = |(c, (entries, velocity)): (usize, (&mut [GridEntry], &[Vec2]))| {
+        let n = self.entries.len();
+        type Chunk<'a> = (
+            ((&'a mut [GridEntry], &'a [Vec2]), &'a mut [f32]),
+            &'a mut [f32],
+        );
+        let chunk = |(((entries, velocity), xs), ys): Chunk| {
             let mut far = 0.0f32;
-            for (k, (entry, &v)) in entries.iter_mut().zip(velocity).enumerate() {
+            for (((entry, &v), x), y) in entries.iter_mut().zip(velocity).zip(xs).zip(ys) {
                 entry.velocity = v;
                 entry.position += v * time_step;
-                let e = c * ADVANCE_CHUNK + k;
-                far = far.max(abs_sq(entry.position - Vec2::new(xs[e], ys[e])));
+                far = far.max(abs_sq(entry.position - Vec2::new(*x, *y)));
+                (*x, *y) = (entry.position.x, entry.position.y);
             }
             far
         };
-        let entries = &mut self.entries;
+        let (entries, xs, ys) = (&mut self.entries, &mut self.xs[..n], &mut self.ys[..n]);
         let far_sq = if serial {
-            entries
-                .chunks_mut(ADVANCE_CHUNK)
-                .zip(new_velocity.chunks(ADVANCE_CHUNK))
-                .enumerate()
-                .map(chunk)
-                .fold(0.0, f32::max)
+            chunk((((entries, new_velocity), xs), ys))
         } else {
             entries
                 .par_chunks_mut(ADVANCE_CHUNK)
                 .zip(new_velocity.par_chunks(ADVANCE_CHUNK))
-                .enumerate()
+                .zip(xs.par_chunks_mut(ADVANCE_CHUNK))
+                .zip(ys.par_chunks_mut(ADVANCE_CHUNK))
                 .map(chunk)
                 .reduce(|| 0.0, f32::max)
         };
-        self.moved = self.moved.max(far_sq.sqrt() * (1.0 + 1e-5));
+        self.advanced = self.moved.max(far_sq.sqrt() * (1.0 + 1e-5));
+        self.moved = self.advanced;
     }
 
     /// Moves entry `e` by `step` (the separation stage's pushes) and records the
@@ -254,8 +260,70 @@ impl Grid {
         let e = e as usize;
         let entry = &mut self.entries[e];
         entry.position += step;
+        // Position columns hold where `advance` left the entry.
         let far = abs_sq(entry.position - Vec2::new(self.xs[e], self.ys[e])).sqrt();
-        self.moved = self.moved.max(far * (1.0 + 1e-5));
+        self.moved = self.moved.max(self.advanced + far * (1.0 + 1e-5));
+    }
+
+    /// Whether entry `me` overlaps another entry it avoids or that avoids it, by more than
+    /// the fraction `1 - sqrt(factor_sq)` of their radius sum: centre distance² below
+    /// `(r_me + r_other)² · factor_sq`. Reads the position columns, so it must come
+    /// before any [`Grid::nudge`]; `widest` is the largest radius.
+    pub(crate) fn overlaps_any(&self, me: u32, widest: f32, factor_sq: f32) -> bool {
+        let me_at = me as usize;
+        let mine = self.entries[me_at];
+        if self.uses_layers {
+            let layers = self.extra[me_at];
+            let mut any = false;
+            self.for_each_within(me, mine.radius + widest, |j, dist_sq| {
+                let sum = mine.radius + self.entries[j as usize].radius;
+                let theirs = self.extra[j as usize];
+                let related =
+                    layers.avoid_mask & theirs.layer != 0 || theirs.avoid_mask & layers.layer != 0;
+                any |= related && dist_sq < sum * sum * factor_sq;
+            });
+            return any;
+        }
+        let position = Vec2::new(self.xs[me_at], self.ys[me_at]);
+        let reach = (mine.radius + widest + self.moved) * (1.0 + 1e-5);
+        let (x0, x1) = (
+            self.col_of(position.x - reach),
+            self.col_of(position.x + reach),
+        );
+        let (y0, y1) = (
+            self.row_of(position.y - reach),
+            self.row_of(position.y + reach),
+        );
+        let (px, py) = (f32x8::splat(position.x), f32x8::splat(position.y));
+        let (radius, factor) = (f32x8::splat(mine.radius), f32x8::splat(factor_sq));
+        for y in y0..=y1 {
+            let row = (y * self.cols) as usize;
+            let start = self.cell_start[row + x0 as usize] as usize;
+            let end = self.cell_start[row + x1 as usize + 1] as usize;
+            let padded = (end - start).div_ceil(LANES) * LANES;
+            fn lanes(column: &[f32], start: usize, padded: usize) -> &[[f32; LANES]] {
+                column[start..start + padded].as_chunks::<LANES>().0
+            }
+            let chunks = lanes(&self.xs, start, padded)
+                .iter()
+                .zip(lanes(&self.ys, start, padded))
+                .zip(lanes(&self.radii, start, padded));
+            for (c, ((x, y), r)) in chunks.enumerate() {
+                let (dx, dy) = (px - f32x8::new(*x), py - f32x8::new(*y));
+                let sum = radius + f32x8::new(*r);
+                let mut close = (dx * dx + dy * dy).simd_lt(sum * sum * factor).to_bitmask();
+                // Not with itself. Lanes past the run are other real entries (or the slack,
+                // infinitely far): any of them overlapping counts as well.
+                let base = start + c * LANES;
+                if (base..base + LANES).contains(&me_at) {
+                    close &= !(1 << (me_at - base));
+                }
+                if close != 0 {
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     /// Priority and layers of each entry.
@@ -336,6 +404,7 @@ impl Grid {
         }
         self.origin = lo;
         self.moved = 0.0;
+        self.advanced = 0.0;
         self.cell = cell;
         self.inv_cell = 1.0 / cell;
 
@@ -374,6 +443,7 @@ impl Grid {
         self.entries.resize(n, GridEntry::default());
         self.xs.resize(n + LANES, f32::INFINITY);
         self.ys.resize(n + LANES, f32::INFINITY);
+        self.radii.resize(n + LANES, 0.0);
         self.orders.resize(n, 0);
         self.agent_of_entry.resize(n, 0);
         self.entry_of_agent.resize(n, 0);
@@ -411,10 +481,15 @@ impl Grid {
                 avoid_mask: agents.avoid_mask[i],
             };
         };
-        let columns = |((x, y), (order, entry)): ((&mut f32, &mut f32), (&mut u32, &GridEntry))| {
-            (*x, *y, *order) = (entry.position.x, entry.position.y, entry.order);
+        type Columns<'a> = (
+            ((&'a mut f32, &'a mut f32), &'a mut f32),
+            (&'a mut u32, &'a GridEntry),
+        );
+        let columns = |(((x, y), r), (order, entry)): Columns| {
+            (*x, *y) = (entry.position.x, entry.position.y);
+            (*r, *order) = (entry.radius, entry.order);
         };
-        let (xs, ys) = (&mut self.xs[..n], &mut self.ys[..n]);
+        let (xs, ys, radii) = (&mut self.xs[..n], &mut self.ys[..n], &mut self.radii[..n]);
         if serial {
             self.entries
                 .iter_mut()
@@ -423,6 +498,7 @@ impl Grid {
                 .for_each(|((a, b), c)| gather((a, b, c)));
             xs.iter_mut()
                 .zip(ys.iter_mut())
+                .zip(radii.iter_mut())
                 .zip(self.orders.iter_mut().zip(&self.entries))
                 .for_each(columns);
         } else {
@@ -435,6 +511,7 @@ impl Grid {
             xs.par_iter_mut()
                 .with_min_len(REBUILD_CHUNK)
                 .zip(ys.par_iter_mut())
+                .zip(radii.par_iter_mut())
                 .zip(self.orders.par_iter_mut().zip(self.entries.par_iter()))
                 .for_each(columns);
         }

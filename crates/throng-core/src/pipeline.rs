@@ -134,7 +134,8 @@ pub fn solve_agent(
         let share = if theirs.avoid_mask & agents.layer[i] == 0 {
             // The other does not avoid this agent: all the avoidance is ours.
             1.0
-        } else if params.rvo2_compatible {
+        } else if params.rvo2_compatible || theirs.priority == my_priority {
+            // (Between equals `p / (p + p)` is exactly one half: no division needed.)
             0.5
         } else {
             responsibility(my_priority, theirs.priority)

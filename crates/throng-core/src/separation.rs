@@ -71,17 +71,7 @@ pub fn separate_overlaps(
         let detect = |c: usize, out: &mut [bool]| {
             for (k, flag) in out.iter_mut().enumerate() {
                 let e = (c * CHUNK + k) as u32;
-                let me = g.entries()[e as usize];
-                let mut any = false;
-                let mine = g.extra()[e as usize];
-                g.for_each_within(e, me.radius + widest, |j, dist_sq| {
-                    let sum = me.radius + g.entries()[j as usize].radius;
-                    let theirs = g.extra()[j as usize];
-                    let related =
-                        mine.avoid_mask & theirs.layer != 0 || theirs.avoid_mask & mine.layer != 0;
-                    any |= related && dist_sq < sum * sum * (1.0 - TOLERANCE).powi(2);
-                });
-                *flag = any;
+                *flag = g.overlaps_any(e, widest, (1.0 - TOLERANCE).powi(2));
             }
         };
         if n < params.serial_below {
