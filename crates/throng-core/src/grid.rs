@@ -326,6 +326,12 @@ impl Grid {
         false
     }
 
+    /// Whether any agent uses layers other than the default (all in layer 1, avoiding
+    /// all).
+    pub fn uses_layers(&self) -> bool {
+        self.uses_layers
+    }
+
     /// Priority and layers of each entry.
     pub fn extra(&self) -> &[EntryExtra] {
         &self.extra

@@ -227,32 +227,50 @@ fn keep_off_obstacles(
 
 /// Stage 2: the new velocity of every agent, in grid-entry order, into `out`; in
 /// parallel above [`StepParams::serial_below`] agents.
+///
+/// `clearance` receives, per entry, a squared distance within which the query saw no other
+/// agent (the nearest neighbour's, or the whole range when it found none), or 0 when that
+/// says nothing (layers in use, or no neighbours asked for). The separation stage skips
+/// agents this far from everyone.
 pub fn compute_velocities(
     agents: &AgentColumns,
     obstacles: &ObstacleSet,
     grid: &Grid,
     params: &StepParams,
     out: &mut Vec<Vec2>,
+    clearance: &mut Vec<f32>,
 ) {
     let n = agents.len();
     out.clear();
     out.resize(n, Vec2::ZERO);
-    let chunk = |c: usize, slice: &mut [Vec2]| {
+    clearance.clear();
+    clearance.resize(n, 0.0);
+    let layers = grid.uses_layers();
+    let chunk = |c: usize, (slice, clear): (&mut [Vec2], &mut [f32])| {
         SCRATCH.with(|s| {
             let scratch = &mut s.borrow_mut();
-            for (k, v) in slice.iter_mut().enumerate() {
+            for (k, (v, clear)) in slice.iter_mut().zip(clear).enumerate() {
                 let e = c * CHUNK + k;
                 find_neighbors(agents, obstacles, grid, e, scratch);
+                let i = grid.agent_of_entry()[e] as usize;
+                if !layers && agents.max_neighbors[i] > 0 {
+                    *clear = scratch.agent_neighbors.first().map_or_else(
+                        || agents.neighbor_dist[i] * agents.neighbor_dist[i],
+                        |nearest| nearest.dist_sq(),
+                    );
+                }
                 *v = solve_agent(agents, obstacles, grid, params, e, scratch);
             }
         })
     };
     if n < params.serial_below {
         out.chunks_mut(CHUNK)
+            .zip(clearance.chunks_mut(CHUNK))
             .enumerate()
             .for_each(|(c, s)| chunk(c, s));
     } else {
         out.par_chunks_mut(CHUNK)
+            .zip(clearance.par_chunks_mut(CHUNK))
             .enumerate()
             .for_each(|(c, s)| chunk(c, s));
     }
@@ -307,7 +325,14 @@ pub fn step(
     separation: &mut SeparationScratch,
 ) {
     rebuild_index(agents, grid);
-    compute_velocities(agents, obstacles, grid, params, new_velocity);
+    compute_velocities(
+        agents,
+        obstacles,
+        grid,
+        params,
+        new_velocity,
+        &mut separation.clearance,
+    );
     integrate(agents, grid, new_velocity, params);
     if !params.rvo2_compatible {
         separate_overlaps(agents, obstacles, grid, params, separation);

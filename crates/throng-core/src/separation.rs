@@ -44,6 +44,9 @@ pub struct SeparationScratch {
     next: Vec<u32>,
     stamp: Vec<u32>,
     near: Vec<u32>,
+    /// Per entry, the squared distance within which the velocity stage's query saw nobody
+    /// (see [`crate::pipeline::compute_velocities`]).
+    pub(crate) clearance: Vec<f32>,
 }
 
 /// Separates overlapping agents in up to `params.separation_passes` sweeps. Returns whether
@@ -68,10 +71,23 @@ pub fn separate_overlaps(
     scratch.overlapping.resize(n, false);
     {
         let g = &*grid;
+        // Only this step's clearance counts (it is consumed below).
+        let clearance: &[f32] = if scratch.clearance.len() == n {
+            &scratch.clearance
+        } else {
+            &[]
+        };
+        let moved = g.moved();
         let detect = |c: usize, out: &mut [bool]| {
             for (k, flag) in out.iter_mut().enumerate() {
                 let e = (c * CHUNK + k) as u32;
-                *flag = g.overlaps_any(e, widest, (1.0 - TOLERANCE).powi(2));
+                // Nobody was nearer than the clearance before the step and both ends of a
+                // pair moved at most `moved` since: no overlap possible.
+                let reach = (g.entries()[e as usize].radius + widest + 2.0 * moved) * 1.001;
+                let clear = clearance
+                    .get(e as usize)
+                    .is_some_and(|&c| c > reach * reach);
+                *flag = !clear && g.overlaps_any(e, widest, (1.0 - TOLERANCE).powi(2));
             }
         };
         if n < params.serial_below {
@@ -88,6 +104,7 @@ pub fn separate_overlaps(
                 .for_each(|(c, s)| detect(c, s));
         }
     }
+    scratch.clearance.clear();
     scratch.active.clear();
     scratch
         .active
@@ -220,6 +237,33 @@ mod tests {
         // Radius 1.5 each: 3 m apart at least, centred where they were.
         assert!(pa.distance(pb) >= 3.0 * (1.0 - 1e-3), "{pa} {pb}");
         assert!((pa.x + pb.x - 1.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn agents_far_apart_before_a_step_that_overlap_after_it_are_separated() {
+        // Near-sighted agents (a horizon of 10 ms) rushing at each other from 12 m apart at
+        // 5 m/s each, in one-second steps: they are far apart when the step begins, and
+        // ORCA barely reacts, so only the separation stage keeps them from overlapping.
+        let mut w = World::new(StepParams {
+            time_step: 1.0,
+            ..StepParams::default()
+        })
+        .unwrap();
+        w.set_agent_defaults(crate::AgentParams {
+            max_speed: 5.0,
+            time_horizon: 0.01,
+            ..crate::AgentParams::default()
+        })
+        .unwrap();
+        let a = w.add_agent(Vec2::new(-6.0, 0.0)).unwrap();
+        let b = w.add_agent(Vec2::new(6.0, 0.1)).unwrap();
+        w.set_velocity(a, Vec2::new(5.0, 0.0)).unwrap();
+        w.set_velocity(b, Vec2::new(-5.0, 0.0)).unwrap();
+        w.set_pref_velocity(a, Vec2::new(5.0, 0.0)).unwrap();
+        w.set_pref_velocity(b, Vec2::new(-5.0, 0.0)).unwrap();
+        w.step();
+        let (pa, pb) = (w.position(a).unwrap(), w.position(b).unwrap());
+        assert!(pa.distance(pb) >= 3.0 * (1.0 - 1e-3), "{pa} {pb}");
     }
 
     #[test]
