@@ -668,23 +668,40 @@ impl Grid {
         } else {
             range_sq
         };
-        let mut count = below(threshold);
-        if count < k && threshold < range_sq {
+        // The positions of the candidates below a threshold, without a branch per
+        // candidate: four lanes at a time through a table of their packed positions.
+        let picked = &mut scratch.picked[..padded];
+        let mut pick = |threshold: f32| {
+            let mut kept = 0;
+            for (c, chunk) in lanes.iter().enumerate() {
+                let bits = below_mask(chunk, threshold);
+                for half in 0..2 {
+                    let nibble = ((bits >> (4 * half)) & 0xf) as usize;
+                    let base = (c * LANES + 4 * half) as u32;
+                    for (slot, &lane) in picked[kept..kept + 4].iter_mut().zip(&PACKED[nibble]) {
+                        *slot = base + lane;
+                    }
+                    kept += PACKED_LEN[nibble] as usize;
+                }
+            }
+            kept
+        };
+        let mut kept = pick(threshold);
+        if kept < k && threshold < range_sq {
             threshold = range_sq;
-            count = below(threshold);
+            kept = pick(threshold);
         }
-        if count > SHORT && k < SHORT {
-            // First a guess from the density, then a few bisections between a threshold
-            // that keeps too few and one that keeps too many.
+        if kept > SHORT && k < SHORT {
+            // First a guess from the density, then a few bisections (counting only)
+            // between a threshold that keeps too few and one that keeps too many.
             let (mut few, mut many) = (0.0, threshold);
-            let mut trial = threshold * (k + 2) as f32 / count as f32;
+            let mut trial = threshold * (k + 2) as f32 / kept as f32;
             for _ in 0..4 {
                 let c = below(trial);
                 if c > SHORT {
                     many = trial;
                 } else if c >= k {
-                    threshold = trial;
-                    count = c;
+                    kept = pick(trial);
                     break;
                 } else {
                     few = trial;
@@ -692,23 +709,7 @@ impl Grid {
                 trial = 0.5 * (few + many);
             }
         }
-        // The candidates below it, without a branch per candidate.
-        let picked = &mut scratch.picked[..padded];
-        let mut kept = 0;
-        for (c, chunk) in lanes.iter().enumerate() {
-            let bits = below_mask(chunk, threshold);
-            // Four lanes at a time through a table of their packed positions: no branch.
-            for half in 0..2 {
-                let nibble = ((bits >> (4 * half)) & 0xf) as usize;
-                let base = (c * LANES + 4 * half) as u32;
-                for (slot, &lane) in picked[kept..kept + 4].iter_mut().zip(&PACKED[nibble]) {
-                    *slot = base + lane;
-                }
-                kept += PACKED_LEN[nibble] as usize;
-            }
-        }
-        debug_assert_eq!(kept, count);
-        let picked = &picked[..kept];
+        let picked = &scratch.picked[..kept];
         let sorted = kept <= SHORT && {
             // Sort by (distance², position among the candidates), then check that no two
             // distances tie where the insertion order would decide.
@@ -721,13 +722,13 @@ impl Grid {
             let looked = (take + 1).min(kept);
             let ties = keys[..looked].windows(2).any(|w| w[0] >> 32 == w[1] >> 32);
             if !ties {
-                for &key in &keys[..take] {
+                out.extend(keys[..take].iter().map(|&key| {
                     let e = entry[(key & 0xffff_ffff) as usize];
-                    out.push(AgentNeighbor {
+                    AgentNeighbor {
                         key: (key & !0xffff_ffff) | self.orders[e as usize] as u64,
                         entry: e,
-                    });
-                }
+                    }
+                }));
             }
             !ties
         };

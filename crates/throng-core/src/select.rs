@@ -24,13 +24,15 @@ const NETWORK_16: [(u8, u8); 63] = [
 /// Comparators of the 8-input network (the first 19 of the 16-input one).
 const NETWORK_8: usize = 19;
 
-/// Applies comparators `from..to` of [`NETWORK_16`] with constant indices (the loop is
-/// unrolled), so that the keys can stay in registers.
+/// Applies the comparators among the first `TO` of [`NETWORK_16`] whose both inputs are
+/// below `LEN`, with constant indices (the loop is unrolled), so that the keys can stay in
+/// registers. Inputs from `LEN` on hold `u64::MAX` and never move, so the comparators that
+/// touch them are no-ops and are left out.
 #[inline(always)]
-fn apply<const FROM: usize, const TO: usize>(keys: &mut [u64; SHORT]) {
+fn apply<const TO: usize, const LEN: usize>(keys: &mut [u64; SHORT]) {
     macro_rules! unrolled {
         ($($i:literal)*) => {$(
-            if $i >= FROM && $i < TO {
+            if $i < TO && (NETWORK_16[$i].1 as usize) < LEN {
                 let (a, b) = NETWORK_16[$i];
                 let (x, y) = (keys[a as usize], keys[b as usize]);
                 keys[a as usize] = x.min(y);
@@ -51,10 +53,17 @@ pub fn sort_short(keys: &mut [u64; SHORT], len: usize) {
     for key in &mut keys[len.min(SHORT)..] {
         *key = u64::MAX;
     }
-    if len <= 8 {
-        apply::<0, NETWORK_8>(keys);
-    } else {
-        apply::<0, { NETWORK_16.len() }>(keys);
+    const ALL: usize = NETWORK_16.len();
+    match len {
+        ..=8 => apply::<NETWORK_8, 8>(keys),
+        9 => apply::<ALL, 9>(keys),
+        10 => apply::<ALL, 10>(keys),
+        11 => apply::<ALL, 11>(keys),
+        12 => apply::<ALL, 12>(keys),
+        13 => apply::<ALL, 13>(keys),
+        14 => apply::<ALL, 14>(keys),
+        15 => apply::<ALL, 15>(keys),
+        _ => apply::<ALL, 16>(keys),
     }
 }
 
@@ -63,15 +72,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_network_sorts_every_zero_one_input() {
-        // A comparator network that sorts all 2^n sequences of 0s and 1s sorts everything.
-        for bits in 0u32..1 << 16 {
-            let mut keys = [0u64; SHORT];
-            for (i, key) in keys.iter_mut().enumerate() {
-                *key = (bits >> i & 1) as u64;
+    fn the_networks_sort_every_zero_one_input() {
+        // A comparator network that sorts all 2^n sequences of 0s and 1s sorts everything;
+        // each pruned length is checked on its own.
+        for len in 0..=SHORT {
+            for bits in 0u32..1 << len {
+                let mut keys = [0u64; SHORT];
+                for (i, key) in keys.iter_mut().enumerate().take(len) {
+                    *key = (bits >> i & 1) as u64;
+                }
+                sort_short(&mut keys, len);
+                assert!(keys.windows(2).all(|w| w[0] <= w[1]), "{len}: {bits:016b}");
             }
-            sort_short(&mut keys, SHORT);
-            assert!(keys.windows(2).all(|w| w[0] <= w[1]), "{bits:016b}");
         }
     }
 
