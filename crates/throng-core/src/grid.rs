@@ -339,13 +339,14 @@ impl Grid {
 
     #[inline(always)]
     fn col_of(&self, x: f32) -> i32 {
-        // `as` saturates (and maps NaN to 0), so a wild position cannot index out of range.
-        (((x - self.origin.x) * self.inv_cell) as i32).clamp(0, self.cols - 1)
+        // Clamped as a float, then truncated: a wild position cannot index out of range
+        // (NaN becomes 0), and the conversion vectorises.
+        ((x - self.origin.x) * self.inv_cell).clamp(0.0, (self.cols - 1) as f32) as i32
     }
 
     #[inline(always)]
     fn row_of(&self, y: f32) -> i32 {
-        (((y - self.origin.y) * self.inv_cell) as i32).clamp(0, self.rows - 1)
+        ((y - self.origin.y) * self.inv_cell).clamp(0.0, (self.rows - 1) as f32) as i32
     }
 
     /// Rebuilds the grid from the agents' columns. `max_cell` (m) is the largest cell worth
@@ -361,13 +362,19 @@ impl Grid {
         // Minimum and maximum are exact whatever the order, so the parallel bounds equal
         // the serial ones.
         let bounds = |(lo, hi): (Vec2, Vec2), p: &Vec2| {
-            // A select rather than a branch, so that the loop vectorises.
-            let finite = p.is_finite();
-            let (low, high) = (
-                if finite { *p } else { Vec2::INFINITY },
-                if finite { *p } else { Vec2::NEG_INFINITY },
-            );
-            (lo.min(low), hi.max(high))
+            // Plain comparisons (NaN compares false, infinities are left out), which the
+            // compiler turns into vector minimum and maximum.
+            let take = |v: f32, best: f32, better: bool| {
+                if better && v.abs() < f32::INFINITY {
+                    v
+                } else {
+                    best
+                }
+            };
+            (
+                Vec2::new(take(p.x, lo.x, p.x < lo.x), take(p.y, lo.y, p.y < lo.y)),
+                Vec2::new(take(p.x, hi.x, p.x > hi.x), take(p.y, hi.y, p.y > hi.y)),
+            )
         };
         let empty = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         let (mut lo, mut hi) = if serial {
@@ -457,8 +464,12 @@ impl Grid {
         self.uses_layers = if serial {
             agents.layer.iter().any(|&l| l != 1) || agents.avoid_mask.iter().any(|&m| m != !0)
         } else {
-            agents.layer.par_iter().any(|&l| l != 1)
-                || agents.avoid_mask.par_iter().any(|&m| m != !0)
+            let any = |column: &[u32], default: u32| {
+                column
+                    .par_chunks(REBUILD_CHUNK)
+                    .any(|c| c.iter().any(|&v| v != default))
+            };
+            any(&agents.layer, 1) || any(&agents.avoid_mask, !0)
         };
         // Stable placement: within a cell, entries keep column order. Only the indices are
         // placed one agent after another (`cell_start[c]` is the running insertion point,
