@@ -270,6 +270,7 @@ impl Grid {
     /// `(r_me + r_other)² · factor_sq`. Reads the position columns, so it must come
     /// before any [`Grid::nudge`]; `widest` is the largest radius.
     pub(crate) fn overlaps_any(&self, me: u32, widest: f32, factor_sq: f32) -> bool {
+        debug_assert_eq!(self.moved, self.advanced, "overlaps_any after a nudge");
         let me_at = me as usize;
         let mine = self.entries[me_at];
         if self.uses_layers {
@@ -285,7 +286,8 @@ impl Grid {
             return any;
         }
         let position = Vec2::new(self.xs[me_at], self.ys[me_at]);
-        let reach = (mine.radius + widest + self.moved) * (1.0 + 1e-5);
+        let reach =
+            (mine.radius + widest + self.moved) * (1.0 + 1e-5) + self.rounding_slack(position);
         let (x0, x1) = (
             self.col_of(position.x - reach),
             self.col_of(position.x + reach),
@@ -335,6 +337,17 @@ impl Grid {
     /// Priority and layers of each entry.
     pub fn extra(&self) -> &[EntryExtra] {
         &self.extra
+    }
+
+    /// An absolute bound on the rounding of cell-edge positions near `position` (the
+    /// relative margins alone fail far from the origin, where an ulp is centimetres).
+    #[inline(always)]
+    fn rounding_slack(&self, position: Vec2) -> f32 {
+        let scale = position
+            .abs()
+            .max_element()
+            .max(self.origin.abs().max_element());
+        4.0 * f32::EPSILON * (scale + self.cell)
     }
 
     #[inline(always)]
@@ -457,6 +470,9 @@ impl Grid {
         self.xs.resize(n + LANES, f32::INFINITY);
         self.ys.resize(n + LANES, f32::INFINITY);
         self.radii.resize(n + LANES, 0.0);
+        // The slack of a shrunk grid held entries: make it infinitely far again.
+        self.xs[n..].fill(f32::INFINITY);
+        self.ys[n..].fill(f32::INFINITY);
         self.orders.resize(n, 0);
         self.agent_of_entry.resize(n, 0);
         self.entry_of_agent.resize(n, 0);
@@ -581,7 +597,9 @@ impl Grid {
         scratch: &mut QueryScratch,
     ) {
         out.clear();
-        if k == 0 || self.entries.is_empty() || range_sq.is_nan() || range_sq <= 0.0 {
+        // Without layers everyone is in layer 1 only.
+        let nobody = !LAYERS && mask & 1 == 0;
+        if k == 0 || nobody || self.entries.is_empty() || range_sq.is_nan() || range_sq <= 0.0 {
             return;
         }
         let me_at = me as usize;
@@ -782,10 +800,13 @@ impl Grid {
                 f32::INFINITY
             }
         };
-        let clear = reach(cx > 0, inner.x)
+        let slack = self.rounding_slack(position);
+        let clear = (reach(cx > 0, inner.x)
             .min(reach(cx < self.cols - 1, self.cell - inner.x))
             .min(reach(cy > 0, inner.y))
             .min(reach(cy < self.rows - 1, self.cell - inner.y))
+            - slack)
+            .max(0.0)
             * (1.0 - 1e-5);
         if clear * clear > f32::from_bits((limit >> 32) as u32) {
             return;
@@ -802,8 +823,7 @@ impl Grid {
                     continue;
                 }
                 let band_lo = self.origin.y + y as f32 * self.cell;
-                let gap = (band_lo - position.y)
-                    .max(position.y - (band_lo + self.cell))
+                let gap = ((band_lo - position.y).max(position.y - (band_lo + self.cell)) - slack)
                     .max(0.0);
                 let reach_sq = f32::from_bits((limit >> 32) as u32) * (1.0 + 1e-5);
                 let room = reach_sq - gap * gap;
@@ -811,7 +831,7 @@ impl Grid {
                     continue;
                 }
                 reached = true;
-                let half = room.sqrt() * (1.0 + 1e-5);
+                let half = room.sqrt() * (1.0 + 1e-5) + slack;
                 let (x0, x1) = (
                     self.col_of(position.x - half),
                     self.col_of(position.x + half),
@@ -862,7 +882,7 @@ impl Grid {
             return;
         }
         let position = self.entries[me as usize].position;
-        let reach = (radius + self.moved) * (1.0 + 1e-5);
+        let reach = (radius + self.moved) * (1.0 + 1e-5) + self.rounding_slack(position);
         let (x0, x1) = (
             self.col_of(position.x - reach),
             self.col_of(position.x + reach),
@@ -970,7 +990,7 @@ mod tests {
         }
         // Cells from a fraction of an agent to many agents each, so that both the block
         // and the wider scan decide results.
-        for per_cell in [0.3, 2.25, 4.0, 30.0] {
+        for per_cell in [0.3, 1.0, 2.25, 4.0, 30.0] {
             let mut grid = Grid::new();
             grid.rebuild(&agents, range, per_cell);
             let mut out = Vec::new();
@@ -1040,6 +1060,49 @@ mod tests {
             .collect();
         check(&exact, 10, 15.0);
         check(&exact, 4, 15.0);
+    }
+
+    #[test]
+    fn k_nearest_matches_brute_force_far_from_the_origin() {
+        // Where an ulp is 6 cm, cell edges are misplaced by more than a relative margin.
+        let mut state = 5u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let offset = Vec2::new(-770_000.0, -539_000.0);
+        let lattice: Vec<Vec2> = (0..17 * 17)
+            .map(|i| offset + Vec2::new((i % 17) as f32 * 1.5, (i / 17) as f32 * 1.5))
+            .collect();
+        check(&lattice, 1, 2.0);
+        check(&lattice, 10, 15.0);
+        let scattered: Vec<Vec2> = (0..600)
+            .map(|_| offset + Vec2::new(next() * 60.0, next() * 60.0))
+            .collect();
+        check(&scattered, 1, 2.0);
+        check(&scattered, 10, 6.0);
+    }
+
+    #[test]
+    fn a_mask_outside_the_default_layer_finds_nobody() {
+        let mut agents = AgentColumns::default();
+        for i in 0..10 {
+            agents.push(
+                Vec2::new(i as f32, 0.0),
+                &crate::AgentParams::default(),
+                i,
+                i,
+            );
+        }
+        let mut grid = Grid::new();
+        grid.rebuild(&agents, 15.0, 4.0);
+        let mut out = Vec::new();
+        grid.k_nearest(0, 5, 225.0, 1, &mut out);
+        assert_eq!(out.len(), 5);
+        grid.k_nearest(0, 5, 225.0, 2, &mut out);
+        assert!(out.is_empty());
     }
 
     #[test]

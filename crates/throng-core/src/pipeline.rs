@@ -44,6 +44,10 @@ const CHUNK: usize = 256;
 /// `theirs`: `theirs / (mine + theirs)`, one half between equals (RVO2's reciprocity).
 #[inline(always)]
 pub fn responsibility(mine: f32, theirs: f32) -> f32 {
+    if mine == theirs {
+        // Between equals, without a division (`p / (p + p)` is one half anyway).
+        return 0.5;
+    }
     let total = mine + theirs;
     if total > 0.0 {
         theirs / total
@@ -134,8 +138,7 @@ pub fn solve_agent(
         let share = if theirs.avoid_mask & agents.layer[i] == 0 {
             // The other does not avoid this agent: all the avoidance is ours.
             1.0
-        } else if params.rvo2_compatible || theirs.priority == my_priority {
-            // (Between equals `p / (p + p)` is exactly one half: no division needed.)
+        } else if params.rvo2_compatible {
             0.5
         } else {
             responsibility(my_priority, theirs.priority)
@@ -182,8 +185,13 @@ pub fn solve_agent(
 /// Throng mode: corrects a velocity that would end the step nearer to an obstacle edge than
 /// the agent's radius (or, if it already is nearer, nearer than now). ORCA's obstacle
 /// half-planes hold to first order only: an agent rounding a corner tangentially can cut
-/// into it by millimetres, and RVO2 never pushes it back out. The corrected end point is
-/// moved out along each offending edge's normal, twice over so that corners settle.
+/// into it by millimetres, and RVO2 never pushes it back out.
+///
+/// Each nearby edge (the agent is on its outer side) pushes the end point back out: along
+/// the edge's outward normal by the signed distance where the end point lies beside the
+/// edge (so an end point that crossed it comes back), or away from the vertex beyond the
+/// edge's ends. Two passes let corners settle. A correction that would end inside an
+/// obstacle the agent is not in is dropped, so the result is never worse than ORCA's.
 fn keep_off_obstacles(
     me: &AgentState,
     velocity: Vec2,
@@ -200,28 +208,31 @@ fn keep_off_obstacles(
             let (a, b) = (edge.point, vertices[edge.next as usize].point);
             let allowed = me.radius.min(dist_sq_now.sqrt());
             let ab = b - a;
-            let t = (dot(end - a, ab) / abs_sq(ab)).clamp(0.0, 1.0);
-            let closest = a + ab * t;
-            let away = end - closest;
-            let dist_sq = abs_sq(away);
-            if dist_sq >= allowed * allowed {
-                continue;
-            }
-            let dist = dist_sq.sqrt();
-            // Out of the edge's outer side (the agent is right of it), or straight away.
-            let normal = if dist > 0.0 {
-                away * (1.0 / dist)
+            let outward = Vec2::new(edge.unit_dir.y, -edge.unit_dir.x);
+            let t = dot(end - a, ab) / abs_sq(ab);
+            if (0.0..=1.0).contains(&t) {
+                let side = dot(end - a, outward);
+                if side < allowed {
+                    end += outward * (allowed - side);
+                    corrected = true;
+                }
             } else {
-                Vec2::new(edge.unit_dir.y, -edge.unit_dir.x)
-            };
-            end = closest + normal * allowed;
-            corrected = true;
+                // Beyond an end of the edge: only the vertex there is near, and only on the
+                // outer side (behind the line is the neighbouring edge's business).
+                let vertex = if t < 0.0 { a } else { b };
+                let away = end - vertex;
+                let dist_sq = abs_sq(away);
+                if dot(away, outward) >= 0.0 && dist_sq < allowed * allowed && dist_sq > 0.0 {
+                    end = vertex + away * (allowed / dist_sq.sqrt());
+                    corrected = true;
+                }
+            }
         }
     }
-    if corrected {
-        (end - me.position) * (1.0 / time_step)
-    } else {
+    if !corrected || (obstacles.contains_point(end) && !obstacles.contains_point(me.position)) {
         velocity
+    } else {
+        (end - me.position) * (1.0 / time_step)
     }
 }
 

@@ -318,3 +318,65 @@ fn an_agent_pressing_past_a_corner_does_not_cut_into_it() {
     assert!(worst < 1e-3, "entered the block by {worst}");
     assert!(end.x > 12.0, "stopped at {end}");
 }
+
+#[test]
+fn an_agent_that_would_cross_an_edge_in_one_step_is_held_outside() {
+    // A fast agent with a short obstacle horizon and a long step: ORCA's own velocity
+    // carries it 0.22 m into the square; Throng mode holds it a radius away instead.
+    let run = |params: StepParams| {
+        let mut w = World::new(params).unwrap();
+        w.set_agent_defaults(AgentParams {
+            radius: 0.5,
+            max_speed: 5.0,
+            time_horizon_obst: 0.1,
+            ..AgentParams::default()
+        })
+        .unwrap();
+        w.add_obstacle(
+            &[
+                Vec2::new(0.0, -5.0),
+                Vec2::new(10.0, -5.0),
+                Vec2::new(10.0, 5.0),
+                Vec2::new(0.0, 5.0),
+            ],
+            ObstacleKind::Solid,
+        )
+        .unwrap();
+        let a = w.add_agent(Vec2::new(-0.58, 0.0)).unwrap();
+        w.set_pref_velocity(a, Vec2::new(5.0, 0.0)).unwrap();
+        w.step();
+        w.position(a).unwrap()
+    };
+    let rvo2 = run(StepParams::rvo2(1.0));
+    assert!(rvo2.x > 0.0, "RVO2 mode stays out: {rvo2}");
+    let throng = run(StepParams {
+        time_step: 1.0,
+        ..StepParams::default()
+    });
+    assert!(throng.x <= -0.5 + 1e-4, "entered the square: {throng}");
+}
+
+#[test]
+fn an_agent_pressed_into_a_gap_narrower_than_itself_enters_neither_side() {
+    // Two boxes 0.1 m apart; the agent (0.5 m radius) walks straight at the gap.
+    let mut w = wall_world();
+    for (x0, x1) in [(-5.0, -0.05), (0.05, 5.0)] {
+        w.add_obstacle(
+            &[
+                Vec2::new(x0, 0.0),
+                Vec2::new(x1, 0.0),
+                Vec2::new(x1, 10.0),
+                Vec2::new(x0, 10.0),
+            ],
+            ObstacleKind::Solid,
+        )
+        .unwrap();
+    }
+    let a = w.add_agent(Vec2::new(0.0, -2.0)).unwrap();
+    for _ in 0..200 {
+        steer(&mut w, a, Vec2::new(0.0, 20.0));
+        w.step();
+        let p = w.position(a).unwrap();
+        assert!(!w.obstacles().contains_point(p), "inside a box at {p}");
+    }
+}
