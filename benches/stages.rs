@@ -27,8 +27,13 @@ fn bench_stages(c: &mut Criterion) {
         rebuild_index(agents, &mut grid);
         group.throughput(Throughput::Elements(n as u64));
 
+        // The rebuild is parallel inside: on a pool of one thread, like the other stages.
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("thread pool");
         group.bench_function(BenchmarkId::new("grid_rebuild", n), |b| {
-            b.iter(|| rebuild_index(black_box(agents), &mut grid))
+            one.install(|| b.iter(|| rebuild_index(black_box(agents), &mut grid)))
         });
 
         let mut scratch = Scratch::default();

@@ -112,7 +112,7 @@ fn smallest_k(cand: &[AgentNeighbor], k: usize, out: &mut Vec<AgentNeighbor>) {
 }
 
 /// How far beyond the previous query's k-th squared distance the next query first looks.
-const GUESS_MARGIN: f32 = 1.3;
+const GUESS_MARGIN: f32 = 1.2;
 
 /// Candidates whose distances are computed together (two SSE or one AVX register).
 const LANES: usize = 8;
@@ -173,7 +173,7 @@ pub struct Grid {
 }
 
 /// Grids of fewer agents are rebuilt on the calling thread.
-const PARALLEL_REBUILD: usize = 4096;
+const PARALLEL_REBUILD: usize = 32_768;
 
 /// Agents per parallel task of the rebuild.
 const REBUILD_CHUNK: usize = 8192;
@@ -751,13 +751,13 @@ impl Grid {
             let looked = (take + 1).min(kept);
             let ties = keys[..looked].windows(2).any(|w| w[0] >> 32 == w[1] >> 32);
             if !ties {
-                out.extend(keys[..take].iter().map(|&key| {
+                for &key in &keys[..take] {
                     let e = entry[(key & 0xffff_ffff) as usize];
-                    AgentNeighbor {
+                    out.push(AgentNeighbor {
                         key: (key & !0xffff_ffff) | self.orders[e as usize] as u64,
                         entry: e,
-                    }
-                }));
+                    });
+                }
             }
             !ties
         };
