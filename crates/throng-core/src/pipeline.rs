@@ -252,9 +252,8 @@ pub fn compute_velocities(
     clearance: &mut Vec<f32>,
 ) {
     let n = agents.len();
-    out.clear();
+    // Every element is written below: only the lengths change (no clearing pass).
     out.resize(n, Vec2::ZERO);
-    clearance.clear();
     clearance.resize(n, 0.0);
     let layers = grid.uses_layers();
     let chunk = |c: usize, (slice, clear): (&mut [Vec2], &mut [f32])| {
@@ -264,12 +263,14 @@ pub fn compute_velocities(
                 let e = c * CHUNK + k;
                 find_neighbors(agents, obstacles, grid, e, scratch);
                 let i = grid.agent_of_entry()[e] as usize;
-                if !layers && agents.max_neighbors[i] > 0 {
-                    *clear = scratch.agent_neighbors.first().map_or_else(
+                *clear = if !layers && agents.max_neighbors[i] > 0 {
+                    scratch.agent_neighbors.first().map_or_else(
                         || agents.neighbor_dist[i] * agents.neighbor_dist[i],
                         |nearest| nearest.dist_sq(),
-                    );
-                }
+                    )
+                } else {
+                    0.0
+                };
                 *v = solve_agent(agents, obstacles, grid, params, e, scratch);
             }
         })
@@ -344,6 +345,7 @@ pub fn step(
         new_velocity,
         &mut separation.clearance,
     );
+    separation.clearance_fresh = true;
     integrate(agents, grid, new_velocity, params);
     if !params.rvo2_compatible {
         separate_overlaps(agents, obstacles, grid, params, separation);

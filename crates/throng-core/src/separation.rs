@@ -47,6 +47,8 @@ pub struct SeparationScratch {
     /// Per entry, the squared distance within which the velocity stage's query saw nobody
     /// (see [`crate::pipeline::compute_velocities`]).
     pub(crate) clearance: Vec<f32>,
+    /// Whether `clearance` was computed for this step.
+    pub(crate) clearance_fresh: bool,
 }
 
 /// Separates overlapping agents in up to `params.separation_passes` sweeps. Returns whether
@@ -67,12 +69,12 @@ pub fn separate_overlaps(
     let widest = agents.radius.iter().fold(0.0f32, |m, r| m.max(*r));
 
     // Detection, in parallel: which agents overlap anyone?
-    scratch.overlapping.clear();
+    // Every flag is written below: only the length changes.
     scratch.overlapping.resize(n, false);
     {
         let g = &*grid;
         // Only this step's clearance counts (it is consumed below).
-        let clearance: &[f32] = if scratch.clearance.len() == n {
+        let clearance: &[f32] = if scratch.clearance_fresh && scratch.clearance.len() == n {
             &scratch.clearance
         } else {
             &[]
@@ -104,7 +106,7 @@ pub fn separate_overlaps(
                 .for_each(|(c, s)| detect(c, s));
         }
     }
-    scratch.clearance.clear();
+    scratch.clearance_fresh = false;
     scratch.active.clear();
     scratch
         .active
