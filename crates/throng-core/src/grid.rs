@@ -1,11 +1,18 @@
 //! The neighbour index: a uniform grid rebuilt every step by a counting sort, and the
 //! k-nearest-agents query on it.
 //!
-//! The grid covers the bounding box of the agents with square cells sized so that a cell
-//! holds about one agent on average, and never more cells than a small multiple of the
+//! The grid covers the bounding box of the agents with square cells sized for the query
+//! (about `1.3 k / π` agents per cell at the mean density, so that the 3 × 3 block around
+//! an agent usually holds its k nearest), and never more cells than a small multiple of the
 //! agent count (so a sparse world costs no more memory than a dense one). Each cell's agents
-//! lie contiguously in [`Grid::entries`] together with their positions, so a query reads
-//! neighbouring memory instead of chasing indices.
+//! lie contiguously in [`Grid::entries`], and their positions also as separate columns, so
+//! a query reads neighbouring memory instead of chasing indices.
+//!
+//! The query computes the squared distances of the whole block eight at a time, keeps
+//! those below a threshold guessed from the previous query, and sorts the dozen or so
+//! survivors with a sorting network; ties in distance, long lists and
+//! blocks that may not hold the k nearest take exact general paths, so the result is
+//! always exactly the k smallest (distance², insertion order) keys.
 
 use crate::agents::AgentColumns;
 use crate::math::abs_sq;

@@ -31,8 +31,10 @@
 //!
 //! Layout: [`params`] (units and defaults), [`handle`] (generational handles), [`agents`]
 //! (the columns), [`obstacles`] (validation, preprocessing, index), [`grid`] (neighbour
-//! index and k-nearest query), [`orca`] (half-planes), [`lp`] (linear programs),
-//! [`pipeline`] (the step's stages) and [`world`] (everything owned together).
+//! index and k-nearest query, with `select`, its sorting network), [`orca`]
+//! (half-planes), [`lp`] (linear programs), [`pipeline`] (the step's stages),
+//! [`separation`] (Throng mode's overlap separation) and [`world`] (everything owned
+//! together).
 
 #![warn(missing_docs)]
 
