@@ -144,16 +144,7 @@ pub fn blocks_obstacles() -> Vec<Vec<Vec2>> {
 /// RVO2's Blocks example (without its random perturbation) from recorded initial positions.
 pub fn blocks_scene(initial: &[Sample]) -> Scene {
     let mut world = World::new(StepParams::rvo2(0.25)).unwrap();
-    world
-        .set_agent_defaults(AgentParams {
-            radius: 2.0,
-            max_speed: 2.0,
-            neighbor_dist: 15.0,
-            max_neighbors: 10,
-            time_horizon: 5.0,
-            time_horizon_obst: 5.0,
-        })
-        .unwrap();
+    world.set_agent_defaults(AgentParams::RVO2_BLOCKS).unwrap();
     for o in blocks_obstacles() {
         world.add_obstacle(&o, ObstacleKind::Solid).unwrap();
     }

@@ -293,16 +293,7 @@ impl Grid {
             return any;
         }
         let position = Vec2::new(self.xs[me_at], self.ys[me_at]);
-        let reach =
-            (mine.radius + widest + self.moved) * (1.0 + 1e-5) + self.rounding_slack(position);
-        let (x0, x1) = (
-            self.col_of(position.x - reach),
-            self.col_of(position.x + reach),
-        );
-        let (y0, y1) = (
-            self.row_of(position.y - reach),
-            self.row_of(position.y + reach),
-        );
+        let (x0, x1, y0, y1) = self.cells_within(position, mine.radius + widest);
         let (px, py) = (f32x8::splat(position.x), f32x8::splat(position.y));
         let (radius, factor) = (f32x8::splat(mine.radius), f32x8::splat(factor_sq));
         for y in y0..=y1 {
@@ -882,6 +873,19 @@ impl Grid {
         }
     }
 
+    /// The columns `x0..=x1` and rows `y0..=y1` of the cells that may hold an entry now
+    /// within `radius` of `position`, widened by how far entries moved since the rebuild
+    /// and by the rounding of positions.
+    fn cells_within(&self, position: Vec2, radius: f32) -> (i32, i32, i32, i32) {
+        let reach = (radius + self.moved) * (1.0 + 1e-5) + self.rounding_slack(position);
+        (
+            self.col_of(position.x - reach),
+            self.col_of(position.x + reach),
+            self.row_of(position.y - reach),
+            self.row_of(position.y + reach),
+        )
+    }
+
     /// Calls `f(entry, distance²)` for every other entry closer to entry `me` than
     /// `radius` (m), in cell order, at the entries' current positions.
     pub fn for_each_within(&self, me: u32, radius: f32, mut f: impl FnMut(u32, f32)) {
@@ -889,15 +893,7 @@ impl Grid {
             return;
         }
         let position = self.entries[me as usize].position;
-        let reach = (radius + self.moved) * (1.0 + 1e-5) + self.rounding_slack(position);
-        let (x0, x1) = (
-            self.col_of(position.x - reach),
-            self.col_of(position.x + reach),
-        );
-        let (y0, y1) = (
-            self.row_of(position.y - reach),
-            self.row_of(position.y + reach),
-        );
+        let (x0, x1, y0, y1) = self.cells_within(position, radius);
         let radius_sq = radius * radius;
         for y in y0..=y1 {
             let row = (y * self.cols) as usize;
@@ -972,6 +968,17 @@ impl Grid {
 mod tests {
     use super::*;
 
+    /// A seeded sequence of numbers in [0, 1) (a 64-bit linear congruential generator).
+    fn uniform(seed: u64) -> impl FnMut() -> f32 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        }
+    }
+
     /// The k nearest by brute force, with the same key and strict range.
     fn brute(points: &[Vec2], i: usize, k: usize, range_sq: f32, seq: &[u32]) -> Vec<u32> {
         let mut all: Vec<(f32, u32, u32)> = points
@@ -1017,13 +1024,7 @@ mod tests {
 
     #[test]
     fn k_nearest_matches_brute_force_on_random_points() {
-        let mut state = 12345u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut next = uniform(12345);
         let points: Vec<Vec2> = (0..800)
             .map(|_| Vec2::new(next() * 200.0 - 100.0, next() * 60.0))
             .collect();
@@ -1044,13 +1045,8 @@ mod tests {
     #[test]
     fn k_nearest_matches_brute_force_on_a_jittered_lattice() {
         // Spacing 5 and range 15, as in the dense benchmark.
-        let mut state = 99u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        };
+        let mut unit = uniform(99);
+        let mut next = || unit() * 2.0 - 1.0;
         let points: Vec<Vec2> = (0..900)
             .map(|i| {
                 Vec2::new(
@@ -1072,13 +1068,7 @@ mod tests {
     #[test]
     fn k_nearest_matches_brute_force_far_from_the_origin() {
         // Where an ulp is 6 cm, cell edges are misplaced by more than a relative margin.
-        let mut state = 5u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut next = uniform(5);
         let offset = Vec2::new(-770_000.0, -539_000.0);
         let lattice: Vec<Vec2> = (0..17 * 17)
             .map(|i| offset + Vec2::new((i % 17) as f32 * 1.5, (i / 17) as f32 * 1.5))

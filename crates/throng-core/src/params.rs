@@ -37,6 +37,17 @@ impl AgentParams {
         time_horizon: 10.0,
         time_horizon_obst: 10.0,
     };
+
+    /// The agents of RVO2's Blocks example: radius 2 m, max speed 2 m/s, neighbour
+    /// distance 15 m, 10 neighbours, time horizons 5 s.
+    pub const RVO2_BLOCKS: AgentParams = AgentParams {
+        radius: 2.0,
+        max_speed: 2.0,
+        neighbor_dist: 15.0,
+        max_neighbors: 10,
+        time_horizon: 5.0,
+        time_horizon_obst: 5.0,
+    };
 }
 
 impl Default for AgentParams {

@@ -272,15 +272,7 @@ fn agents_outside_the_avoid_mask_are_ignored() {
 /// the right past it (a state from RVO2's Blocks): `(worst penetration, final position)`.
 fn press_past_a_corner(params: StepParams) -> (f32, Vec2) {
     let mut w = World::new(params).unwrap();
-    w.set_agent_defaults(AgentParams {
-        radius: 2.0,
-        max_speed: 2.0,
-        neighbor_dist: 15.0,
-        max_neighbors: 10,
-        time_horizon: 5.0,
-        time_horizon_obst: 5.0,
-    })
-    .unwrap();
+    w.set_agent_defaults(AgentParams::RVO2_BLOCKS).unwrap();
     w.add_obstacle(
         &[
             Vec2::new(10.0, -40.0),

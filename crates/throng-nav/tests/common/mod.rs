@@ -11,16 +11,7 @@ pub fn blocks() -> (World, Vec<(AgentHandle, Vec2)>) {
         ..StepParams::default()
     })
     .unwrap();
-    world
-        .set_agent_defaults(AgentParams {
-            radius: 2.0,
-            max_speed: 2.0,
-            neighbor_dist: 15.0,
-            max_neighbors: 10,
-            time_horizon: 5.0,
-            time_horizon_obst: 5.0,
-        })
-        .unwrap();
+    world.set_agent_defaults(AgentParams::RVO2_BLOCKS).unwrap();
     let mut agents = Vec::new();
     for i in 0..5 {
         for j in 0..5 {
