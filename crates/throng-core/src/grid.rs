@@ -146,6 +146,45 @@ const PACKED: [[u32; 4]; 16] = {
     table
 };
 
+/// The bounding box of the finite coordinates of `points` (infinite and NaN ones are left
+/// out), as (lower, upper) corners; infinite corners when there are none. Four points per
+/// eight-lane register, x and y in alternate lanes.
+fn finite_bounds(points: &[Vec2]) -> (Vec2, Vec2) {
+    let (inf, neg_inf) = (f32x8::splat(f32::INFINITY), f32x8::splat(f32::NEG_INFINITY));
+    let (mut lo, mut hi) = (inf, neg_inf);
+    let quads = points.as_chunks::<4>();
+    for q in quads.0 {
+        let v = f32x8::new([
+            q[0].x, q[0].y, q[1].x, q[1].y, q[2].x, q[2].y, q[3].x, q[3].y,
+        ]);
+        // |v| < ∞ is false for infinities and NaN: those lanes count as empty.
+        let finite = v.abs().simd_lt(inf);
+        lo = lo.fast_min(finite.bitselect(v, inf));
+        hi = hi.fast_max(finite.bitselect(v, neg_inf));
+    }
+    let (lo, hi) = (lo.to_array(), hi.to_array());
+    let mut low = Vec2::new(
+        lo[0].min(lo[2]).min(lo[4]).min(lo[6]),
+        lo[1].min(lo[3]).min(lo[5]).min(lo[7]),
+    );
+    let mut high = Vec2::new(
+        hi[0].max(hi[2]).max(hi[4]).max(hi[6]),
+        hi[1].max(hi[3]).max(hi[5]).max(hi[7]),
+    );
+    for p in quads.1 {
+        for (v, low, high) in [
+            (p.x, &mut low.x, &mut high.x),
+            (p.y, &mut low.y, &mut high.y),
+        ] {
+            if v.is_finite() {
+                *low = low.min(v);
+                *high = high.max(v);
+            }
+        }
+    }
+    (low, high)
+}
+
 /// A uniform grid over the agents.
 #[derive(Clone, Debug, Default)]
 pub struct Grid {
@@ -372,28 +411,13 @@ impl Grid {
         let serial = n < PARALLEL_REBUILD;
         // Minimum and maximum are exact whatever the order, so the parallel bounds equal
         // the serial ones.
-        let bounds = |(lo, hi): (Vec2, Vec2), p: &Vec2| {
-            // Plain comparisons (NaN compares false, infinities are left out), which the
-            // compiler turns into vector minimum and maximum.
-            let take = |v: f32, best: f32, better: bool| {
-                if better && v.abs() < f32::INFINITY {
-                    v
-                } else {
-                    best
-                }
-            };
-            (
-                Vec2::new(take(p.x, lo.x, p.x < lo.x), take(p.y, lo.y, p.y < lo.y)),
-                Vec2::new(take(p.x, hi.x, p.x > hi.x), take(p.y, hi.y, p.y > hi.y)),
-            )
-        };
         let empty = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         let (mut lo, mut hi) = if serial {
-            positions.iter().fold(empty, bounds)
+            finite_bounds(positions)
         } else {
             positions
                 .par_chunks(REBUILD_CHUNK)
-                .map(|chunk| chunk.iter().fold(empty, bounds))
+                .map(finite_bounds)
                 .reduce(|| empty, |a, b| (a.0.min(b.0), a.1.max(b.1)))
         };
         if !lo.is_finite() {
@@ -441,9 +465,31 @@ impl Grid {
             let mut out = std::mem::take(&mut self.cell_of);
             let grid = &*self;
             let cell_of = |p: &Vec2| (grid.row_of(p.y) * grid.cols + grid.col_of(p.x)) as u32;
+            // Four points per register, with the arithmetic of `col_of` and `row_of`:
+            // subtract, scale, clamp (NaN to 0) and truncate.
+            let (ox, oy) = (grid.origin.x, grid.origin.y);
+            let origin = f32x8::new([ox, oy, ox, oy, ox, oy, ox, oy]);
+            let inv_cell = f32x8::splat(grid.inv_cell);
+            let (cx, cy) = ((grid.cols - 1) as f32, (grid.rows - 1) as f32);
+            let last = f32x8::new([cx, cy, cx, cy, cx, cy, cx, cy]);
             let chunk = |(out, positions): (&mut [u32], &[Vec2])| {
-                out.iter_mut()
-                    .zip(positions)
+                let (quads, rest) = positions.as_chunks::<4>();
+                let (out_quads, out_rest) = out.split_at_mut(quads.len() * 4);
+                for (o, q) in out_quads.chunks_exact_mut(4).zip(quads) {
+                    let v = f32x8::new([
+                        q[0].x, q[0].y, q[1].x, q[1].y, q[2].x, q[2].y, q[3].x, q[3].y,
+                    ]);
+                    let t = (v - origin) * inv_cell;
+                    let t = t.simd_eq(t).bitselect(t, f32x8::ZERO); // NaN to 0
+                    let t = t.fast_max(f32x8::ZERO).fast_min(last);
+                    let c = t.fast_trunc_int().to_array();
+                    for (l, o) in o.iter_mut().enumerate() {
+                        *o = (c[2 * l + 1] * grid.cols + c[2 * l]) as u32;
+                    }
+                }
+                out_rest
+                    .iter_mut()
+                    .zip(rest)
                     .for_each(|(c, p)| *c = cell_of(p));
             };
             if serial {
@@ -1111,6 +1157,39 @@ mod tests {
             Vec2::new(1.0, 0.0),
         ];
         check(&points, 10, 15.0);
+    }
+
+    #[test]
+    fn cells_of_wild_positions_are_those_of_the_scalar_rule() {
+        let wild = [
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -1.5,
+            57.25,
+            0.0,
+            -0.0,
+            1e-40,
+        ];
+        let mut agents = AgentColumns::default();
+        for (i, &x) in wild.iter().enumerate() {
+            for (j, &y) in wild.iter().enumerate() {
+                let seq = (i * wild.len() + j) as u32;
+                agents.push(Vec2::new(x, y), &crate::AgentParams::default(), seq, seq);
+            }
+        }
+        // Ordinary agents around them, so the grid has many cells.
+        for k in 0..200 {
+            let p = Vec2::new((k % 20) as f32 * 3.0, (k / 20) as f32 * 3.0);
+            agents.push(p, &crate::AgentParams::default(), 1000 + k, 1000 + k);
+        }
+        let mut grid = Grid::new();
+        grid.rebuild(&agents, 15.0, 4.0);
+        assert!(grid.cols > 4 && grid.rows > 4, "{:?}", grid.dims());
+        for (i, p) in agents.position.iter().enumerate() {
+            let want = (grid.row_of(p.y) * grid.cols + grid.col_of(p.x)) as u32;
+            assert_eq!(grid.cell_of[i], want, "agent {i} at {p}");
+        }
     }
 
     #[test]
