@@ -218,6 +218,17 @@ pub struct Grid {
     radii: Vec<f32>,
 }
 
+/// The slices of one chunk of entries that the rebuild's gather writes: entries, extras,
+/// x, y, radius and insertion order.
+type GatherChunk<'a> = (
+    &'a mut [GridEntry],
+    &'a mut [EntryExtra],
+    &'a mut [f32],
+    &'a mut [f32],
+    &'a mut [f32],
+    &'a mut [u32],
+);
+
 /// Grids of fewer agents are rebuilt on the calling thread.
 const PARALLEL_REBUILD: usize = 32_768;
 
@@ -544,53 +555,52 @@ impl Grid {
             self.cell_start[c] = self.cell_start[c - 1];
         }
         self.cell_start[0] = 0;
-        let gather = |(entry, extra, &i): (&mut GridEntry, &mut EntryExtra, &u32)| {
-            let i = i as usize;
-            *entry = GridEntry {
-                position: positions[i],
-                velocity: agents.velocity[i],
-                radius: agents.radius[i],
-                order: agents.seq[i],
-            };
-            *extra = EntryExtra {
-                priority: agents.priority[i],
-                layer: agents.layer[i],
-                avoid_mask: agents.avoid_mask[i],
-            };
+        // One pass per chunk of entries writes the entry, its extras and its columns.
+        let agent_of_entry = &self.agent_of_entry;
+        let gather = |c: usize, chunk: GatherChunk| {
+            let (entries, extra, xs, ys, radii, orders) = chunk;
+            let first = c * REBUILD_CHUNK;
+            for (k, entry) in entries.iter_mut().enumerate() {
+                let i = agent_of_entry[first + k] as usize;
+                let position = positions[i];
+                *entry = GridEntry {
+                    position,
+                    velocity: agents.velocity[i],
+                    radius: agents.radius[i],
+                    order: agents.seq[i],
+                };
+                extra[k] = EntryExtra {
+                    priority: agents.priority[i],
+                    layer: agents.layer[i],
+                    avoid_mask: agents.avoid_mask[i],
+                };
+                (xs[k], ys[k]) = (position.x, position.y);
+                (radii[k], orders[k]) = (entry.radius, entry.order);
+            }
         };
-        type Columns<'a> = (
-            ((&'a mut f32, &'a mut f32), &'a mut f32),
-            (&'a mut u32, &'a GridEntry),
-        );
-        let columns = |(((x, y), r), (order, entry)): Columns| {
-            (*x, *y) = (entry.position.x, entry.position.y);
-            (*r, *order) = (entry.radius, entry.order);
-        };
+        let (entries, extra) = (&mut self.entries, &mut self.extra);
         let (xs, ys, radii) = (&mut self.xs[..n], &mut self.ys[..n], &mut self.radii[..n]);
+        let orders = &mut self.orders;
         if serial {
-            self.entries
-                .iter_mut()
-                .zip(self.extra.iter_mut())
-                .zip(&self.agent_of_entry)
-                .for_each(|((a, b), c)| gather((a, b, c)));
-            xs.iter_mut()
-                .zip(ys.iter_mut())
-                .zip(radii.iter_mut())
-                .zip(self.orders.iter_mut().zip(&self.entries))
-                .for_each(columns);
+            entries
+                .chunks_mut(REBUILD_CHUNK)
+                .zip(extra.chunks_mut(REBUILD_CHUNK))
+                .zip(xs.chunks_mut(REBUILD_CHUNK))
+                .zip(ys.chunks_mut(REBUILD_CHUNK))
+                .zip(radii.chunks_mut(REBUILD_CHUNK))
+                .zip(orders.chunks_mut(REBUILD_CHUNK))
+                .enumerate()
+                .for_each(|(c, (((((a, b), x), y), r), o))| gather(c, (a, b, x, y, r, o)));
         } else {
-            self.entries
-                .par_iter_mut()
-                .with_min_len(REBUILD_CHUNK)
-                .zip(self.extra.par_iter_mut())
-                .zip(self.agent_of_entry.par_iter())
-                .for_each(|((a, b), c)| gather((a, b, c)));
-            xs.par_iter_mut()
-                .with_min_len(REBUILD_CHUNK)
-                .zip(ys.par_iter_mut())
-                .zip(radii.par_iter_mut())
-                .zip(self.orders.par_iter_mut().zip(self.entries.par_iter()))
-                .for_each(columns);
+            entries
+                .par_chunks_mut(REBUILD_CHUNK)
+                .zip(extra.par_chunks_mut(REBUILD_CHUNK))
+                .zip(xs.par_chunks_mut(REBUILD_CHUNK))
+                .zip(ys.par_chunks_mut(REBUILD_CHUNK))
+                .zip(radii.par_chunks_mut(REBUILD_CHUNK))
+                .zip(orders.par_chunks_mut(REBUILD_CHUNK))
+                .enumerate()
+                .for_each(|(c, (((((a, b), x), y), r), o))| gather(c, (a, b, x, y, r, o)));
         }
     }
 
