@@ -1139,6 +1139,30 @@ mod tests {
     }
 
     #[test]
+    fn a_shrunk_grid_leaves_no_entry_in_its_slack() {
+        let agents = |n: u32| {
+            let mut a = AgentColumns::default();
+            for i in 0..n {
+                a.push(
+                    Vec2::new(i as f32, 0.0),
+                    &crate::AgentParams::default(),
+                    i,
+                    i,
+                );
+            }
+            a
+        };
+        let mut grid = Grid::new();
+        grid.rebuild(&agents(40), 15.0, 4.0);
+        grid.rebuild(&agents(10), 15.0, 4.0);
+        // The lanes past the last entry are infinitely far, never a stale neighbour.
+        assert!(grid.xs[10..]
+            .iter()
+            .chain(&grid.ys[10..])
+            .all(|v| v.is_infinite()));
+    }
+
+    #[test]
     fn a_mask_outside_the_default_layer_finds_nobody() {
         let mut agents = AgentColumns::default();
         for i in 0..10 {
