@@ -77,8 +77,6 @@ fn key(dist_sq: f32, order: u32) -> u64 {
 pub struct QueryScratch {
     /// Squared distances to the candidates of the 3 × 3 block, in entry order.
     dist: Vec<f32>,
-    /// Entry of each candidate of the block.
-    entry: Vec<u32>,
     /// Positions in `dist` of the candidates below the threshold.
     picked: Vec<u32>,
     /// Candidates of the general (unbounded) selection.
@@ -677,15 +675,18 @@ impl Grid {
         let runs = &runs[..(ay1 - ay0 + 1) as usize];
         if scratch.dist.len() < total + LANES {
             scratch.dist.resize(total + LANES, 0.0);
-            scratch.entry.resize(total + LANES, 0);
             scratch.picked.resize(total + LANES, 0);
         }
+        // Candidate `j` of the block is entry `j + shift[r]`, `r` the run it falls in.
+        let mut run_at = [usize::MAX; 3];
+        let mut shift = [0usize; 3];
         // Squared distances, a whole number of lanes at a time: the columns have a lane of
         // slack past the last entry, and what a run computes past its end the next run
         // overwrites.
         let mut at = 0;
         let (px, py) = (f32x8::splat(position.x), f32x8::splat(position.y));
-        for &(start, end) in runs {
+        for (r, &(start, end)) in runs.iter().enumerate() {
+            (run_at[r], shift[r]) = (at, start.wrapping_sub(at));
             let n = end - start;
             let padded = n.div_ceil(LANES) * LANES;
             let (xs, ys) = (
@@ -693,7 +694,6 @@ impl Grid {
                 &self.ys[start..start + padded],
             );
             let dist = &mut scratch.dist[at..at + padded];
-            let entry = &mut scratch.entry[at..at + padded];
             let chunks = dist.as_chunks_mut::<LANES>().0.iter_mut().zip(
                 xs.as_chunks::<LANES>()
                     .0
@@ -704,11 +704,6 @@ impl Grid {
                 // Separate multiplies and adds, as the scalar expression: the same bits.
                 let (dx, dy) = (px - f32x8::new(*x), py - f32x8::new(*y));
                 *d = (dx * dx + dy * dy).to_array();
-            }
-            for (c, e) in entry.as_chunks_mut::<LANES>().0.iter_mut().enumerate() {
-                for (l, e) in e.iter_mut().enumerate() {
-                    *e = (start + c * LANES + l) as u32;
-                }
             }
             let dist = &mut dist[..n];
             if LAYERS {
@@ -741,7 +736,11 @@ impl Grid {
             counts.reduce_add() as usize
         };
         let dist = &scratch.dist[..total];
-        let entry = &scratch.entry[..total];
+        let entry = |j: u32| {
+            let j = j as usize;
+            let r = (j >= run_at[1]) as usize + (j >= run_at[2]) as usize;
+            j.wrapping_add(shift[r]) as u32
+        };
         // The threshold a candidate must be below: first a little beyond the previous
         // query's k-th distance; the whole range if fewer than k pass; smaller (counts
         // grow with the area, the squared distance) if so many pass that they would not fit
@@ -794,11 +793,11 @@ impl Grid {
         }
         let picked = &scratch.picked[..kept];
         let sorted = kept <= SHORT && {
-            // Sort by (distance², position among the candidates), then check that no two
+            // Sort by (distance², entry), then check that no two
             // distances tie where the insertion order would decide.
             let mut keys = [0u64; SHORT];
             for (key, &j) in keys.iter_mut().zip(picked) {
-                *key = ((dist[j as usize].to_bits() as u64) << 32) | j as u64;
+                *key = ((dist[j as usize].to_bits() as u64) << 32) | entry(j) as u64;
             }
             sort_short(&mut keys, kept);
             let take = kept.min(k);
@@ -806,7 +805,7 @@ impl Grid {
             let ties = keys[..looked].windows(2).any(|w| w[0] >> 32 == w[1] >> 32);
             if !ties {
                 for &key in &keys[..take] {
-                    let e = entry[(key & 0xffff_ffff) as usize];
+                    let e = (key & 0xffff_ffff) as u32;
                     out.push(AgentNeighbor {
                         key: (key & !0xffff_ffff) | self.orders[e as usize] as u64,
                         entry: e,
@@ -819,7 +818,7 @@ impl Grid {
             let cand = &mut scratch.cand;
             cand.clear();
             cand.extend(picked.iter().map(|&j| {
-                let e = entry[j as usize];
+                let e = entry(j);
                 AgentNeighbor {
                     key: key(dist[j as usize], self.orders[e as usize]),
                     entry: e,
