@@ -1034,6 +1034,13 @@ mod tests {
         }
     }
 
+    /// A `side` × `side` square lattice of `spacing`, row by row from `origin`.
+    fn lattice(side: usize, spacing: f32, origin: Vec2) -> Vec<Vec2> {
+        (0..side * side)
+            .map(|i| origin + Vec2::new((i % side) as f32, (i / side) as f32) * spacing)
+            .collect()
+    }
+
     /// The k nearest by brute force, with the same key and strict range.
     fn brute(points: &[Vec2], i: usize, k: usize, range_sq: f32, seq: &[u32]) -> Vec<u32> {
         let mut all: Vec<(f32, u32, u32)> = points
@@ -1090,9 +1097,7 @@ mod tests {
 
     #[test]
     fn k_nearest_matches_brute_force_on_a_lattice_full_of_ties() {
-        let points: Vec<Vec2> = (0..400)
-            .map(|i| Vec2::new((i % 20) as f32 * 2.0, (i / 20) as f32 * 2.0))
-            .collect();
+        let points = lattice(20, 2.0, Vec2::ZERO);
         check(&points, 10, 15.0);
         check(&points, 4, 2.5);
     }
@@ -1102,20 +1107,14 @@ mod tests {
         // Spacing 5 and range 15, as in the dense benchmark.
         let mut unit = uniform(99);
         let mut next = || unit() * 2.0 - 1.0;
-        let points: Vec<Vec2> = (0..900)
-            .map(|i| {
-                Vec2::new(
-                    (i % 30) as f32 * 5.0 + next(),
-                    (i / 30) as f32 * 5.0 + next(),
-                )
-            })
+        let points: Vec<Vec2> = lattice(30, 5.0, Vec2::ZERO)
+            .into_iter()
+            .map(|p| p + Vec2::new(next(), next()))
             .collect();
         check(&points, 10, 15.0);
         check(&points, 25, 15.0);
         // Exact ties: the lattice without jitter.
-        let exact: Vec<Vec2> = (0..900)
-            .map(|i| Vec2::new((i % 30) as f32 * 5.0, (i / 30) as f32 * 5.0))
-            .collect();
+        let exact = lattice(30, 5.0, Vec2::ZERO);
         check(&exact, 10, 15.0);
         check(&exact, 4, 15.0);
     }
@@ -1125,11 +1124,9 @@ mod tests {
         // Where an ulp is 6 cm, cell edges are misplaced by more than a relative margin.
         let mut next = uniform(5);
         let offset = Vec2::new(-770_000.0, -539_000.0);
-        let lattice: Vec<Vec2> = (0..17 * 17)
-            .map(|i| offset + Vec2::new((i % 17) as f32 * 1.5, (i / 17) as f32 * 1.5))
-            .collect();
-        check(&lattice, 1, 2.0);
-        check(&lattice, 10, 15.0);
+        let square = lattice(17, 1.5, offset);
+        check(&square, 1, 2.0);
+        check(&square, 10, 15.0);
         let scattered: Vec<Vec2> = (0..600)
             .map(|_| offset + Vec2::new(next() * 60.0, next() * 60.0))
             .collect();
