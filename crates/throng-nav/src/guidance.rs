@@ -1,6 +1,6 @@
-//! The navigator's shared guidance: the edge index, the roadmap of each radius class and
-//! its per-goal shortest paths, and the flow grid of each radius class and its per-goal
-//! fields. Everything is built on first use from the world's obstacles and kept until the
+//! The navigator's shared guidance: the roadmap of each radius class and its per-goal
+//! shortest paths, and the flow grid of each radius class and its per-goal fields.
+//! Everything is built on first use from the world's obstacles and kept until the
 //! obstacles change. Maps are ordered (`BTreeMap`), so nothing depends on hash order.
 
 use crate::config::NavConfig;
@@ -36,6 +36,17 @@ pub(crate) enum Heading {
     Toward(Vec2),
     /// In a direction (unit), at full speed.
     Along(Vec2),
+}
+
+/// Who asks for guidance: an agent at `position` (m) of radius class `class`, whose
+/// roadmaps and flow fields are inflated by `radius` (the class's rounded radius, m),
+/// heading for `goal`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct AgentQuery {
+    pub class: u32,
+    pub radius: f32,
+    pub goal: Goal,
+    pub position: Vec2,
 }
 
 /// A heading, the remaining path length (m), and the roadmap node steered at.
@@ -114,20 +125,23 @@ impl Guidance {
         }
     }
 
-    /// Roadmap guidance for an agent at `p` of radius class `class` (rounded radius
-    /// `radius`, m) heading for `goal`.
-    #[allow(clippy::too_many_arguments)]
+    /// Roadmap guidance for the agent of `query`; `avoid` is a roadmap node it must not
+    /// steer at (a stalled agent's re-plan).
     pub fn roadmap(
         &mut self,
         obstacles: &ObstacleSet,
         config: &NavConfig,
-        class: u32,
-        radius: f32,
-        goal: &Goal,
-        p: Vec2,
+        query: &AgentQuery,
         avoid: Option<u32>,
         scratch: &mut Vec<(f32, u32)>,
     ) -> Option<Steer> {
+        let AgentQuery {
+            class,
+            radius,
+            goal,
+            position: p,
+        } = *query;
+        let goal = &goal;
         let entry = self.roadmaps.entry(class).or_insert_with(|| RoadmapEntry {
             map: Roadmap::build(obstacles, radius, config.roadmap.margin),
             fields: BTreeMap::new(),
@@ -151,21 +165,23 @@ impl Guidance {
         })
     }
 
-    /// Flow-field guidance for an agent at `p` of radius class `class` (rounded radius
-    /// `radius`, m) heading for `goal`; `detour` follows the best nearby cell instead of
-    /// the interpolated field (a stalled agent's re-plan). `None` off the grid or when the
-    /// goal cannot be reached from `p`.
-    #[allow(clippy::too_many_arguments)]
+    /// Flow-field guidance for the agent of `query`; `detour` follows the best nearby cell
+    /// instead of the interpolated field (a stalled agent's re-plan). `None` off the grid or
+    /// when the goal cannot be reached from the agent's position.
     pub fn flow(
         &mut self,
         world: &World,
         config: &NavConfig,
-        class: u32,
-        radius: f32,
-        goal: &Goal,
-        p: Vec2,
+        query: &AgentQuery,
         detour: bool,
     ) -> Option<Steer> {
+        let AgentQuery {
+            class,
+            radius,
+            goal,
+            position: p,
+        } = *query;
+        let goal = &goal;
         let obstacles = world.obstacles();
         let aim = steer_point(goal, p);
         let clearance = config.sight_clearance * radius;

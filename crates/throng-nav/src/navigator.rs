@@ -16,11 +16,11 @@
 
 use crate::config::NavConfig;
 use crate::goal::{direct_velocity, Goal, Navigation, OnArrival};
-use crate::guidance::{Guidance, Heading, Steer};
+use crate::guidance::{AgentQuery, Guidance, Heading, Steer};
 use crate::stall::StallTracker;
 use throng_core::glam::Vec2;
 use throng_core::math::normalize;
-use throng_core::{AgentHandle, World};
+use throng_core::{AgentHandle, AgentMap, World};
 
 /// Where one agent is going and how.
 #[derive(Clone, Debug, PartialEq)]
@@ -53,7 +53,6 @@ impl AgentPlan {
 
 #[derive(Clone, Debug)]
 struct PlanState {
-    handle: AgentHandle,
     plan: AgentPlan,
     /// Index of the current goal in `plan.goals`.
     current: usize,
@@ -73,9 +72,8 @@ struct PlanState {
 }
 
 impl PlanState {
-    fn new(handle: AgentHandle, plan: AgentPlan) -> Self {
+    fn new(plan: AgentPlan) -> Self {
         PlanState {
-            handle,
             plan,
             current: 0,
             finished: false,
@@ -121,8 +119,10 @@ impl NavEvents {
 /// The plans of a world's agents, and the roadmaps and flow fields they share.
 #[derive(Clone, Debug, Default)]
 pub struct Navigator {
-    /// Indexed by handle index; `None` for agents without a plan.
-    states: Vec<Option<PlanState>>,
+    /// Each planned agent's state.
+    states: AgentMap<PlanState>,
+    /// Working list of the plans to forget after an update.
+    gone: Vec<AgentHandle>,
     config: NavConfig,
     guidance: Guidance,
     /// Distinct agents that ever stalled.
@@ -175,31 +175,17 @@ impl Navigator {
 
     /// Gives `agent` a plan (replacing any it had).
     pub fn set_plan(&mut self, agent: AgentHandle, plan: AgentPlan) {
-        let index = agent.into_raw_parts().0 as usize;
-        if self.states.len() <= index {
-            self.states.resize(index + 1, None);
-        }
         self.guidance.note_goals(&plan.goals);
-        self.states[index] = Some(PlanState::new(agent, plan));
+        self.states.insert(agent, PlanState::new(plan));
     }
 
     /// Forgets the plan of `agent`.
     pub fn remove(&mut self, agent: AgentHandle) {
-        if let Some(slot) = self.state_slot(agent) {
-            self.states[slot] = None;
-        }
-    }
-
-    fn state_slot(&self, agent: AgentHandle) -> Option<usize> {
-        let index = agent.into_raw_parts().0 as usize;
-        match self.states.get(index) {
-            Some(Some(s)) if s.handle == agent => Some(index),
-            _ => None,
-        }
+        self.states.remove(agent);
     }
 
     fn state(&self, agent: AgentHandle) -> Option<&PlanState> {
-        self.state_slot(agent).and_then(|i| self.states[i].as_ref())
+        self.states.get(agent)
     }
 
     /// The goal `agent` is heading for now.
@@ -234,96 +220,50 @@ impl Navigator {
         self.guidance.sync(world.obstacles());
         let now = world.time();
         let config = self.config;
-        for slot in 0..self.states.len() {
-            let Some(state) = self.states[slot].as_mut() else {
-                continue;
-            };
-            let Ok(position) = world.position(state.handle) else {
+        let Navigator {
+            states,
+            guidance,
+            stalled_total,
+            scratch,
+            gone,
+            ..
+        } = self;
+        gone.clear();
+        for (handle, state) in states.iter_mut() {
+            let Ok(position) = world.position(handle) else {
                 // Removed behind our back: forget the plan.
-                self.states[slot] = None;
+                gone.push(handle);
                 continue;
             };
-            let last = state.plan.goals.len().saturating_sub(1);
-            let Some(goal) = state.plan.goals.get(state.current).copied() else {
-                let _ = world.set_pref_velocity(state.handle, Vec2::ZERO);
-                continue;
-            };
-            if goal.reached(position, state.plan.goal_radius) {
-                let before = state.current;
-                if state.current < last {
-                    state.current += 1;
-                } else {
-                    if !state.finished {
-                        state.finished = true;
-                        events.finished.push(state.handle);
-                    }
-                    match state.plan.on_arrival {
-                        OnArrival::Stop => {}
-                        OnArrival::Next => state.current = 0,
-                        OnArrival::Remove => {
-                            let handle = state.handle;
-                            let _ = world.remove_agent(handle);
-                            events.removed.push(handle);
-                            self.states[slot] = None;
-                            continue;
-                        }
-                    }
+            match state.arrive(handle, position, events) {
+                Arrival::Nowhere => {
+                    let _ = world.set_pref_velocity(handle, Vec2::ZERO);
+                    continue;
                 }
-                if state.current != before {
-                    state.new_goal();
+                Arrival::Left => {
+                    let _ = world.remove_agent(handle);
+                    events.removed.push(handle);
+                    gone.push(handle);
+                    continue;
                 }
+                Arrival::Going => {}
             }
-            let goal = state.plan.goals[state.current];
-            let speed = state.plan.pref_speed;
-            let direct = direct_velocity(position, goal.target(), speed);
-            let straight = position.distance(goal.nearest_point(position));
-            let radius = world.agent_params(state.handle).map_or(0.0, |p| p.radius);
+            let radius = world.agent_params(handle).map_or(0.0, |p| p.radius);
             let (class, class_radius) = config.radius_class(radius);
-            let detouring = now < state.detour_until;
-            let steer = match state.plan.navigation {
-                Navigation::Direct if state.direct_detour => {
-                    let s = self.guidance.roadmap(
-                        world.obstacles(),
-                        &config,
-                        class,
-                        class_radius,
-                        &goal,
-                        position,
-                        None,
-                        &mut self.scratch,
-                    );
-                    // The detour ends when the goal is in sight (or no roadmap helps).
-                    if s.is_none_or(|s| s.node.is_none()) {
-                        state.direct_detour = false;
-                        state.stall.restart();
-                    }
-                    s.filter(|s| s.node.is_some())
-                }
-                Navigation::Direct => None,
-                Navigation::Roadmap => self.guidance.roadmap(
-                    world.obstacles(),
-                    &config,
-                    class,
-                    class_radius,
-                    &goal,
-                    position,
-                    if detouring { state.avoid } else { None },
-                    &mut self.scratch,
-                ),
-                Navigation::FlowField => self.guidance.flow(
-                    world,
-                    &config,
-                    class,
-                    class_radius,
-                    &goal,
-                    position,
-                    detouring,
-                ),
+            let query = AgentQuery {
+                class,
+                radius: class_radius,
+                goal: state.plan.goals[state.current],
+                position,
             };
+            let steer = state.steer(guidance, world, &config, &query, now, scratch);
+            let goal = query.goal;
+            let speed = state.plan.pref_speed;
+            let straight = position.distance(goal.nearest_point(position));
             // Direct navigation (and any guidance that finds nothing) is RVO2's examples',
             // bit for bit.
             let (v, remaining) = match steer {
-                None => (direct, straight),
+                None => (direct_velocity(position, goal.target(), speed), straight),
                 Some(Steer {
                     heading, remaining, ..
                 }) => (heading_velocity(heading, position, speed), remaining),
@@ -333,30 +273,111 @@ impl Navigator {
                 .stall
                 .observe(&config.stall, now, remaining, far, speed)
             {
-                events.stalled.push(state.handle);
+                events.stalled.push(handle);
                 if !state.ever_stalled {
                     state.ever_stalled = true;
-                    self.stalled_total += 1;
+                    *stalled_total += 1;
                 }
-                match state.plan.navigation {
-                    Navigation::Roadmap => {
-                        state.avoid = steer.and_then(|s| s.node);
-                        state.detour_until = now + f64::from(config.stall.detour_time);
-                        state.stall.restart();
-                    }
-                    Navigation::FlowField => {
-                        state.detour_until = now + f64::from(config.stall.detour_time);
-                        state.stall.restart();
-                    }
-                    Navigation::Direct => {
-                        if config.help_stalled && !state.direct_detour {
-                            state.direct_detour = true;
-                            state.stall.restart();
-                        }
-                    }
+                state.replan(&config, now, steer);
+            }
+            let _ = world.set_pref_velocity(handle, v);
+        }
+        for &handle in gone.iter() {
+            states.remove(handle);
+        }
+    }
+}
+
+/// What became of an agent's plan at its current position.
+enum Arrival {
+    /// It has no goal: it stands still.
+    Nowhere,
+    /// It reached its last goal with [`OnArrival::Remove`]: it leaves the world.
+    Left,
+    /// It heads for `plan.goals[current]`.
+    Going,
+}
+
+impl PlanState {
+    /// Advances the goal sequence if the agent at `position` reached its current goal,
+    /// recording its first arrival at the last goal in `events`.
+    fn arrive(&mut self, handle: AgentHandle, position: Vec2, events: &mut NavEvents) -> Arrival {
+        let last = self.plan.goals.len().saturating_sub(1);
+        let Some(goal) = self.plan.goals.get(self.current).copied() else {
+            return Arrival::Nowhere;
+        };
+        if goal.reached(position, self.plan.goal_radius) {
+            let before = self.current;
+            if self.current < last {
+                self.current += 1;
+            } else {
+                if !self.finished {
+                    self.finished = true;
+                    events.finished.push(handle);
+                }
+                match self.plan.on_arrival {
+                    OnArrival::Stop => {}
+                    OnArrival::Next => self.current = 0,
+                    OnArrival::Remove => return Arrival::Left,
                 }
             }
-            let _ = world.set_pref_velocity(state.handle, v);
+            if self.current != before {
+                self.new_goal();
+            }
+        }
+        Arrival::Going
+    }
+
+    /// Where the agent's guidance steers it, if anywhere but straight at the goal.
+    fn steer(
+        &mut self,
+        guidance: &mut Guidance,
+        world: &World,
+        config: &NavConfig,
+        query: &AgentQuery,
+        now: f64,
+        scratch: &mut Vec<(f32, u32)>,
+    ) -> Option<Steer> {
+        let detouring = now < self.detour_until;
+        match self.plan.navigation {
+            Navigation::Direct if self.direct_detour => {
+                let s = guidance.roadmap(world.obstacles(), config, query, None, scratch);
+                // The detour ends when the goal is in sight (or no roadmap helps).
+                if s.is_none_or(|s| s.node.is_none()) {
+                    self.direct_detour = false;
+                    self.stall.restart();
+                }
+                s.filter(|s| s.node.is_some())
+            }
+            Navigation::Direct => None,
+            Navigation::Roadmap => {
+                let avoid = if detouring { self.avoid } else { None };
+                guidance.roadmap(world.obstacles(), config, query, avoid, scratch)
+            }
+            Navigation::FlowField => guidance.flow(world, config, query, detouring),
+        }
+    }
+
+    /// A stalled agent's re-plan: a roadmap agent avoids the waypoint it was stuck on for a
+    /// while, a flow-field agent follows the best nearby cell for a while, and a direct
+    /// agent follows the roadmap until it sees its goal, if the navigator helps it.
+    fn replan(&mut self, config: &NavConfig, now: f64, steer: Option<Steer>) {
+        match self.plan.navigation {
+            Navigation::Roadmap => {
+                self.avoid = steer.and_then(|s| s.node);
+                self.detour_until = now + f64::from(config.stall.detour_time);
+                self.stall.restart();
+            }
+            Navigation::FlowField => {
+                self.detour_until = now + f64::from(config.stall.detour_time);
+                self.stall.restart();
+            }
+            Navigation::Direct => {
+                if config.help_stalled && !self.direct_detour {
+                    self.direct_detour = true;
+                    self.stall.restart();
+                }
+            }
         }
     }
 }
