@@ -14,7 +14,7 @@ use std::time::Duration;
 use throng::core::grid::Grid;
 use throng::core::pipeline::{find_neighbors, rebuild_index, solve_agent, Scratch};
 use throng::core::StepParams;
-use throng_cli::bench_scenes::{self, PARAMS, RING_WARMUP, TIME_STEP};
+use throng_sim::bench_scenes::{self, PARAMS, RING_WARMUP, TIME_STEP};
 
 const N: usize = 100_000;
 

@@ -9,7 +9,7 @@ use std::hint::black_box;
 use std::time::Duration;
 use throng::core::grid::Grid;
 use throng::core::pipeline::{find_neighbors, rebuild_index, solve_agent, Scratch};
-use throng_cli::bench_scenes::{self, RING_WARMUP};
+use throng_sim::bench_scenes::{self, RING_WARMUP};
 
 fn bench_stages(c: &mut Criterion) {
     let mut group = c.benchmark_group("stages");

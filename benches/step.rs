@@ -1,4 +1,4 @@
-//! One world step on the two standard scenes (see `throng_cli::bench_scenes`) at 1 000,
+//! One world step on the two standard scenes (see `throng_sim::bench_scenes`) at 1 000,
 //! 10 000 and 100 000 agents, on 1 and 2 threads, in Throng's default mode; and the dense
 //! scene at 100 000 agents in RVO2-compatible mode. Throughput is in agent-steps per second.
 //!
@@ -10,7 +10,7 @@
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use std::time::Duration;
 use throng::core::{StepParams, World};
-use throng_cli::bench_scenes::{self, BenchScene, RING_WARMUP};
+use throng_sim::bench_scenes::{self, BenchScene, RING_WARMUP};
 
 fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()

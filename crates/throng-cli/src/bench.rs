@@ -13,9 +13,9 @@
 //!   program itself or memory the process had touched before; for a small scene it is
 //!   dominated by fixed costs and says little.
 //!
-//! Standard scenes: `ring` and `dense` from [`crate::bench_scenes`].
+//! Standard scenes: `ring` and `dense` from `throng_sim::bench_scenes`.
 
-use crate::bench_scenes::{self, BenchScene, RING_WARMUP};
+use throng_sim::bench_scenes::{self, BenchScene, RING_WARMUP};
 use crate::error::CliError;
 use crate::progress::human_rate;
 use clap::Args;

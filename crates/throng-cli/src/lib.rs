@@ -5,7 +5,7 @@
 //! measures the run ([`metrics`]) and writes `summary.json`, `trajectories.csv` and, on
 //! request, a JuPedSim/PedPy `trajectories.sqlite` and a `trajectories.svg` ([`output`]).
 //! `throng validate SCENE` only checks a scene; `throng bench` times the world step
-//! ([`mod@bench`], on the scenes of [`bench_scenes`]).
+//! ([`mod@bench`], on the scenes of `throng_sim::bench_scenes`).
 //!
 //! The same machinery is a library. Run a scene for 20 steps and look at the numbers:
 //!
@@ -26,7 +26,7 @@
 //!
 //! Modules: [`cli`] (arguments and commands), [`runner`] (the run loop), [`spawn`]
 //! (spawners), [`metrics`], [`output`] (the files), [`atomic`] (write-then-rename),
-//! [`progress`] (the progress bar), [`mod@bench`] and [`bench_scenes`], [`error`]
+//! [`progress`] (the progress bar), [`mod@bench`], [`error`]
 //! (exit codes).
 
 #![warn(missing_docs)]
@@ -42,7 +42,6 @@ macro_rules! say {
 
 pub mod atomic;
 pub mod bench;
-pub mod bench_scenes;
 pub mod cli;
 pub mod error;
 pub mod metrics;

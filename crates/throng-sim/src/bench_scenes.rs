@@ -13,7 +13,7 @@
 //!   jitter of ±1 m per coordinate, each heading to its mirror point.
 //!
 //! ```
-//! use throng_cli::bench_scenes;
+//! use throng_sim::bench_scenes;
 //!
 //! let mut scene = bench_scenes::dense(400, 1)?;
 //! for _ in 0..3 {
