@@ -15,7 +15,6 @@
 //!
 //! Standard scenes: `ring` and `dense` from `throng_sim::bench_scenes`.
 
-use throng_sim::bench_scenes::{self, BenchScene, RING_WARMUP};
 use crate::error::CliError;
 use crate::progress::human_rate;
 use clap::Args;
@@ -24,6 +23,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 use throng_core::World;
 use throng_nav::{NavEvents, Navigator};
+use throng_sim::bench_scenes::{self, BenchScene, RING_WARMUP};
 
 /// Arguments of `throng bench`.
 #[derive(Debug, Args)]

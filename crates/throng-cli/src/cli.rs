@@ -1,14 +1,14 @@
 //! The command line: `throng run`, `throng validate`, `throng view` and `throng bench`.
 
 use crate::error::{CliError, EXIT_OK};
-use crate::output::summary::StopReason;
-use crate::output::{OutputOptions, Recorder};
-use crate::progress::human_rate;
-use crate::runner::{RunOptions, RunOutcome, Runner};
+use crate::progress::{human_rate, Progress};
 use clap::{Args, Parser, Subcommand};
 use std::ffi::OsString;
 use std::fs;
 use std::path::{Path, PathBuf};
+use throng_sim::output::summary::StopReason;
+use throng_sim::output::{OutputOptions, Recorder};
+use throng_sim::runner::{RunOptions, RunOutcome, Runner};
 
 /// Throng: crowd simulation with ORCA collision avoidance.
 #[derive(Debug, Parser)]
@@ -118,7 +118,7 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
 
 /// `throng view`: `viewer.html` from `view.json` and `trajectories.csv`.
 pub fn view(args: &ViewArgs) -> Result<(), CliError> {
-    use crate::output::html;
+    use throng_sim::output::html;
     let path = args.dir.join("view.json");
     let text = fs::read_to_string(&path).map_err(|e| {
         CliError::Input(format!(
@@ -200,7 +200,6 @@ fn run_into(
         steps: args.steps,
         threads: args.threads.map(usize::from),
         record_every: args.record_every,
-        progress: !args.quiet,
     };
     let outputs = OutputOptions {
         sqlite: args.sqlite,
@@ -217,12 +216,18 @@ fn run_into(
         outputs,
     )
     .map_err(io_error)?;
+    let limit = options.steps.unwrap_or(runner.scene().simulation.max_steps);
+    let mut progress = Progress::new(!args.quiet, limit, &runner.scene().name);
     // On an error the recorder is dropped unfinished, which deletes its temporary files.
-    let outcome = runner.run(&options, &mut recorder).map_err(|e| {
-        CliError::Run(format!(
-            "{e}; the run was stopped and no output was written"
-        ))
-    })?;
+    let outcome = runner
+        .run(&options, &mut recorder, &mut |p| progress.update(p))
+        .map_err(|e| {
+            CliError::Run(format!(
+                "{e}; the run was stopped and no output was written"
+            ))
+        });
+    progress.finish();
+    let outcome = outcome?;
     let written = recorder
         .finish(runner.scene(), runner.world(), &outcome)
         .map_err(io_error)?;

@@ -2,32 +2,18 @@
 //!
 //! `throng run SCENE` loads a scene (TOML, JSON, or a SteerSuite test case; see
 //! `throng-scene`), steps its world until everyone has arrived or a step limit is reached,
-//! measures the run ([`metrics`]) and writes `summary.json`, `trajectories.csv` and, on
-//! request, a JuPedSim/PedPy `trajectories.sqlite` and a `trajectories.svg` ([`output`]).
+//! measures the run and writes `summary.json`, `trajectories.csv` and, on request, a
+//! JuPedSim/PedPy `trajectories.sqlite`, a `trajectories.svg` and a viewer page (all of it
+//! `throng-sim`'s work).
 //! `throng validate SCENE` only checks a scene; `throng bench` times the world step
 //! ([`mod@bench`], on the scenes of `throng_sim::bench_scenes`).
 //!
-//! The same machinery is a library. Run a scene for 20 steps and look at the numbers:
+//! Everything but the arguments, the progress bar and the terminal output lives in
+//! `throng-sim` (the run loop, spawners, metrics and files) and `throng-scene` (the scene
+//! files): this crate is the command around them.
 //!
-//! ```
-//! use std::path::Path;
-//! use throng_cli::runner::{RunOptions, Runner};
-//!
-//! let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/circle.toml");
-//! let scene = throng_scene::load(&path)?;
-//! let mut runner = Runner::new(scene)?;
-//! let options = RunOptions { steps: Some(20), ..RunOptions::default() };
-//! let outcome = runner.run(&options, &mut ())?; // `()` records nothing
-//! assert_eq!(outcome.summary.steps, 20);
-//! assert_eq!(outcome.summary.agents, 250);
-//! assert_eq!(outcome.summary.collisions, 0);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
-//!
-//! Modules: [`cli`] (arguments and commands), [`runner`] (the run loop), [`spawn`]
-//! (spawners), [`metrics`], [`output`] (the files), [`atomic`] (write-then-rename),
-//! [`progress`] (the progress bar), [`mod@bench`], [`error`]
-//! (exit codes).
+//! Modules: [`cli`] (arguments and commands), [`progress`] (the progress bar),
+//! [`mod@bench`] (`throng bench`), [`error`] (exit codes).
 
 #![warn(missing_docs)]
 
@@ -40,12 +26,7 @@ macro_rules! say {
     }};
 }
 
-pub mod atomic;
 pub mod bench;
 pub mod cli;
 pub mod error;
-pub mod metrics;
-pub mod output;
 pub mod progress;
-pub mod runner;
-pub mod spawn;

@@ -6,6 +6,7 @@
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
+use throng_sim::runner::RunProgress;
 
 /// A progress bar, or nothing.
 #[derive(Debug)]
@@ -33,17 +34,17 @@ impl Progress {
         }
     }
 
-    /// Reports that `step` steps are done, `arrived` of `agents` agents have arrived, and
-    /// `agent_steps` agent-steps took `step_seconds` of stepping.
-    pub fn update(
-        &mut self,
-        step: u64,
-        arrived: usize,
-        agents: usize,
-        agent_steps: u64,
-        step_seconds: f64,
-    ) {
+    /// Shows how far the run has come: steps, arrivals and agent-steps per second of stepping.
+    pub fn update(&mut self, progress: &RunProgress) {
         let Some(bar) = &self.bar else { return };
+        let RunProgress {
+            step,
+            arrived,
+            agents,
+            agent_steps,
+            step_seconds,
+            ..
+        } = *progress;
         bar.set_position(step);
         if self.last_message.elapsed() >= Duration::from_millis(100) {
             self.last_message = Instant::now();

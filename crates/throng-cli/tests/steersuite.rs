@@ -39,9 +39,9 @@ fn every_steersuite_sample_validates_and_runs_a_hundred_steps() {
 /// emitter into a box goal, an idle bystander.
 #[test]
 fn imported_agents_plan_round_obstacles_and_emitters_relay() {
-    use throng_cli::output::summary::StopReason;
-    use throng_cli::runner::{RunOptions, Runner};
     use throng_scene::Navigation;
+    use throng_sim::output::summary::StopReason;
+    use throng_sim::runner::{RunOptions, Runner};
 
     let path = test_scene("steersuite_routes.xml");
     let tmp = tempfile::tempdir().unwrap();
@@ -68,7 +68,7 @@ fn imported_agents_plan_round_obstacles_and_emitters_relay() {
     let scene = throng_scene::load(&path).unwrap();
     let outcome = Runner::new(scene.clone())
         .unwrap()
-        .run(&RunOptions::default(), &mut ())
+        .run(&RunOptions::default(), &mut (), &mut |_| {})
         .unwrap();
     assert_eq!(outcome.summary.stop_reason, StopReason::AllSettled);
     // The emitter's agents (ids 2..) enter one after another, each in the state after the
@@ -85,6 +85,9 @@ fn imported_agents_plan_round_obstacles_and_emitters_relay() {
         steps: Some(3000),
         ..RunOptions::default()
     };
-    let outcome = Runner::new(direct).unwrap().run(&options, &mut ()).unwrap();
+    let outcome = Runner::new(direct)
+        .unwrap()
+        .run(&options, &mut (), &mut |_| {})
+        .unwrap();
     assert_eq!(outcome.agents[0].arrival_step, None);
 }

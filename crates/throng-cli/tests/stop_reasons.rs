@@ -6,8 +6,8 @@ mod common;
 
 use common::*;
 use predicates::prelude::*;
-use throng_cli::output::summary::StopReason;
-use throng_cli::runner::{RunOptions, Runner};
+use throng_sim::output::summary::StopReason;
+use throng_sim::runner::{RunOptions, Runner};
 
 const ONE_WALKS_ONE_STANDS: &str = r#"
 [simulation]
@@ -90,7 +90,9 @@ fn a_relay_spawner_releases_each_agent_after_the_previous_one_arrived() {
     std::fs::write(&path, RELAY).unwrap();
     let scene = throng_scene::load(&path).unwrap();
     let mut runner = Runner::new(scene).unwrap();
-    let outcome = runner.run(&RunOptions::default(), &mut ()).unwrap();
+    let outcome = runner
+        .run(&RunOptions::default(), &mut (), &mut |_| {})
+        .unwrap();
     assert_eq!(outcome.summary.stop_reason, StopReason::AllArrived);
     let agents = &outcome.agents;
     assert_eq!(agents.len(), 4);

@@ -29,7 +29,6 @@
 
 use crate::metrics::{self, SeparationTracker};
 use crate::output::summary::{StopReason, Summary};
-use crate::progress::Progress;
 use crate::spawn::{self, SpawnerState};
 use glam::Vec2;
 use std::fmt;
@@ -54,8 +53,6 @@ pub struct RunOptions {
     pub threads: Option<usize>,
     /// Record every K-th state (≥ 1), plus the last.
     pub record_every: u64,
-    /// Show a progress bar on stderr (only drawn when stderr is a terminal).
-    pub progress: bool,
 }
 
 impl Default for RunOptions {
@@ -64,9 +61,25 @@ impl Default for RunOptions {
             steps: None,
             threads: None,
             record_every: 1,
-            progress: false,
         }
     }
+}
+
+/// How far a run has come, told to its observer after every world step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunProgress {
+    /// World steps taken so far.
+    pub step: u64,
+    /// The step limit of the run.
+    pub limit: u64,
+    /// Agents that have arrived at their final goal so far.
+    pub arrived: usize,
+    /// Agents that have taken part so far, spawned ones included.
+    pub agents: usize,
+    /// Sum over the steps taken of the number of agents stepped.
+    pub agent_steps: u64,
+    /// Wall-clock time spent in the world's step so far, s.
+    pub step_seconds: f64,
 }
 
 /// One agent in a recorded frame.
@@ -296,11 +309,13 @@ impl Runner {
         &self.world
     }
 
-    /// Runs to the end, sending recorded states to `sink`.
+    /// Runs to the end, sending recorded states to `sink` and telling `observer` how far the
+    /// run has come after every world step.
     pub fn run(
         &mut self,
         options: &RunOptions,
         sink: &mut dyn FrameSink,
+        observer: &mut dyn FnMut(&RunProgress),
     ) -> Result<RunOutcome, RunError> {
         let mut builder = rayon::ThreadPoolBuilder::new();
         if let Some(t) = options.threads {
@@ -317,7 +332,6 @@ impl Runner {
         };
         let time_step = self.scene.simulation.time_step;
         let stop_when_arrived = self.scene.simulation.stop == Stop::AllArrived;
-        let mut progress = Progress::new(options.progress, limit, &self.scene.name);
         let mut events = NavEvents::default();
         let mut frame = Vec::new();
         let mut ids = Vec::new();
@@ -396,9 +410,15 @@ impl Runner {
                 .iter()
                 .filter(|a| a.arrival_step.is_some())
                 .count();
-            progress.update(step, arrived, self.agents.len(), agent_steps, step_seconds);
+            observer(&RunProgress {
+                step,
+                limit,
+                arrived,
+                agents: self.agents.len(),
+                agent_steps,
+                step_seconds,
+            });
         }
-        progress.finish();
         let wall_seconds = started.elapsed().as_secs_f64();
         let summary = self.summarize(SummaryInputs {
             steps: step,
