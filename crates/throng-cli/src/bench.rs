@@ -19,7 +19,6 @@ use crate::error::CliError;
 use crate::progress::human_rate;
 use clap::Args;
 use serde::Serialize;
-use std::path::PathBuf;
 use std::time::Instant;
 use throng_core::World;
 use throng_nav::{NavEvents, Navigator};
@@ -186,7 +185,7 @@ pub fn measure(args: &BenchArgs) -> Result<BenchReport, CliError> {
                 )),
             ),
             file => {
-                let scene = throng_scene::load(&PathBuf::from(file))?;
+                let scene = throng_scene::load(file)?;
                 let (world, _, navigator) = scene.build_world()?;
                 (
                     scene.name.clone(),

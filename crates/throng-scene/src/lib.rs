@@ -167,9 +167,15 @@ impl Format {
     }
 }
 
-/// Reads, parses and validates the scene at `path`; the format follows the extension
-/// (`.toml`, `.json`, `.xml`).
-pub fn load(path: &Path) -> Result<Scene, SceneError> {
+/// Reads, parses and validates the scene at `path` (a `&str`, a `Path` or a `PathBuf`); the
+/// format follows the extension (`.toml`, `.json`, `.xml`).
+///
+/// # Errors
+///
+/// The file cannot be read, is not UTF-8, has an unknown extension, or its scene is not
+/// valid: the error names the file and, where it can, the line, the column and the field.
+pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+    let path = path.as_ref();
     let format = Format::from_path(path).ok_or_else(|| {
         let ext = path
             .extension()

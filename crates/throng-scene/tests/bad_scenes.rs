@@ -66,7 +66,7 @@ fn every_bad_scene_is_refused_with_its_message() {
 #[test]
 fn syntax_errors_point_at_the_offending_line() {
     let dir = corpus();
-    let line_of = |name: &str| throng_scene::load(&dir.join(name)).unwrap_err().line;
+    let line_of = |name: &str| throng_scene::load(dir.join(name)).unwrap_err().line;
     // `[[agents]` is on line 5; the stray `,` before `]` on line 4 (serde_json reports the
     // `]` that follows it, on line 4 too).
     assert_eq!(line_of("01-toml-syntax.toml"), Some(5));

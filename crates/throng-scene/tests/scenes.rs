@@ -11,7 +11,7 @@ fn scenes_dir() -> PathBuf {
 }
 
 fn scene(name: &str) -> throng_scene::Scene {
-    load(&scenes_dir().join(name)).unwrap_or_else(|e| panic!("{e}"))
+    load(scenes_dir().join(name)).unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]
