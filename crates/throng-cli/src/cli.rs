@@ -6,9 +6,7 @@ use clap::{Args, Parser, Subcommand};
 use std::ffi::OsString;
 use std::fs;
 use std::path::{Path, PathBuf};
-use throng_sim::output::summary::StopReason;
-use throng_sim::output::{OutputOptions, Recorder};
-use throng_sim::runner::{RunOptions, RunOutcome, Runner};
+use throng_sim::{OutputOptions, RunError, RunOptions, Simulation, StopReason, Summary};
 
 /// Throng: crowd simulation with ORCA collision avoidance.
 #[derive(Debug, Parser)]
@@ -111,8 +109,9 @@ pub fn main_with(args: impl IntoIterator<Item = OsString>) -> i32 {
 /// `throng validate`: load and build the scene, print what it contains.
 pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     let scene = throng_scene::load(&args.scene)?;
-    let runner = Runner::new(scene)?;
-    say!("{}", runner.scene().describe());
+    // Building the world is the last check of a scene.
+    Simulation::new(&scene)?;
+    say!("{}", scene.describe());
     Ok(())
 }
 
@@ -168,12 +167,17 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     for warning in &scene.warnings {
         eprintln!("warning: {}: {warning}", scene.source.display());
     }
-    let mut runner = Runner::new(scene)?;
+    let options = RunOptions {
+        steps: args.steps,
+        threads: args.threads.map(usize::from),
+        record_every: args.record_every,
+    };
+    let mut sim = Simulation::with_options(&scene, options)?;
     // The scene is valid: only now does anything appear on disk.
     let dir = args
         .out
         .clone()
-        .unwrap_or_else(|| default_out_dir(&runner.scene().name));
+        .unwrap_or_else(|| default_out_dir(&scene.name));
     let existed = dir.is_dir();
     fs::create_dir_all(&dir).map_err(|e| {
         CliError::Run(format!(
@@ -181,65 +185,43 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             dir.display()
         ))
     })?;
-    let result = run_into(&mut runner, args, &dir);
+    let result = run_into(&mut sim, args, &dir);
     if result.is_err() && !existed {
         // Leave nothing behind: the files were never put in place; drop the empty directory.
         let _ = fs::remove_dir(&dir);
     }
-    let (outcome, written) = result?;
-    print_summary(&outcome, &dir, &written);
+    let summary = result?;
+    print_summary(&summary, &dir, sim.written());
     Ok(())
 }
 
-fn run_into(
-    runner: &mut Runner,
-    args: &RunArgs,
-    dir: &Path,
-) -> Result<(RunOutcome, Vec<PathBuf>), CliError> {
-    let options = RunOptions {
-        steps: args.steps,
-        threads: args.threads.map(usize::from),
-        record_every: args.record_every,
-    };
+fn run_into(sim: &mut Simulation, args: &RunArgs, dir: &Path) -> Result<Summary, CliError> {
     let outputs = OutputOptions {
         sqlite: args.sqlite,
         svg: args.svg,
         html: args.html,
     };
-    let io_error =
-        |e: std::io::Error| CliError::Run(format!("cannot write to {}: {e}", dir.display()));
-    let mut recorder = Recorder::create(
-        dir,
-        runner.scene(),
-        runner.world(),
-        options.record_every,
-        outputs,
-    )
-    .map_err(io_error)?;
-    let limit = options.steps.unwrap_or(runner.scene().simulation.max_steps);
-    let mut progress = Progress::new(!args.quiet, limit, &runner.scene().name);
-    // On an error the recorder is dropped unfinished, which deletes its temporary files.
-    let outcome = runner
-        .run(&options, &mut recorder, &mut |p| progress.update(p))
-        .map_err(|e| {
-            CliError::Run(format!(
-                "{e}; the run was stopped and no output was written"
-            ))
-        });
+    let io_error = |e: &dyn std::fmt::Display| {
+        CliError::Run(format!("cannot write to {}: {e}", dir.display()))
+    };
+    sim.record_to(dir, outputs).map_err(|e| io_error(&e))?;
+    let mut progress = Progress::new(!args.quiet, sim.step_limit(), &sim.scene().name);
+    // On an error the simulation drops its unfinished files, which deletes them.
+    let result = sim.run_with(|p| progress.update(p));
     progress.finish();
-    let outcome = outcome?;
-    let written = recorder
-        .finish(runner.scene(), runner.world(), &outcome)
-        .map_err(io_error)?;
-    Ok((outcome, written))
+    result.map_err(|e| match e {
+        RunError::Commit(e) => io_error(&e),
+        e => CliError::Run(format!(
+            "{e}; the run was stopped and no output was written"
+        )),
+    })
 }
 
 fn opt_step(s: Option<u64>) -> String {
     s.map_or_else(|| "not reached".to_owned(), |s| format!("by step {s}"))
 }
 
-fn print_summary(outcome: &RunOutcome, dir: &Path, written: &[PathBuf]) {
-    let s = &outcome.summary;
+fn print_summary(s: &Summary, dir: &Path, written: &[PathBuf]) {
     let spawned = if s.spawned > 0 {
         format!(" ({} spawned)", s.spawned)
     } else {

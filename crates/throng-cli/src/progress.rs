@@ -6,7 +6,7 @@
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
-use throng_sim::runner::RunProgress;
+use throng_sim::Progress as RunProgress;
 
 /// A progress bar, or nothing.
 #[derive(Debug)]

@@ -40,8 +40,7 @@ fn every_steersuite_sample_validates_and_runs_a_hundred_steps() {
 #[test]
 fn imported_agents_plan_round_obstacles_and_emitters_relay() {
     use throng_scene::Navigation;
-    use throng_sim::output::summary::StopReason;
-    use throng_sim::runner::{RunOptions, Runner};
+    use throng_sim::{RunOptions, Simulation, StopReason};
 
     let path = test_scene("steersuite_routes.xml");
     let tmp = tempfile::tempdir().unwrap();
@@ -66,14 +65,12 @@ fn imported_agents_plan_round_obstacles_and_emitters_relay() {
     assert_eq!(s["agents_inside_obstacle"], 0, "{s}");
 
     let scene = throng_scene::load(&path).unwrap();
-    let outcome = Runner::new(scene.clone())
-        .unwrap()
-        .run(&RunOptions::default(), &mut (), &mut |_| {})
-        .unwrap();
-    assert_eq!(outcome.summary.stop_reason, StopReason::AllSettled);
+    let mut sim = Simulation::new(&scene).unwrap();
+    let summary = sim.run().unwrap();
+    assert_eq!(summary.stop_reason, StopReason::AllSettled);
     // The emitter's agents (ids 2..) enter one after another, each in the state after the
     // one before it reached the box and left.
-    let relayed: Vec<_> = outcome.agents.iter().filter(|a| a.id >= 2).collect();
+    let relayed: Vec<_> = sim.agents().iter().filter(|a| a.id >= 2).collect();
     assert_eq!(relayed.len(), 10);
     for pair in relayed.windows(2) {
         assert_eq!(pair[1].spawn_step, pair[0].removed_step.unwrap() + 1);
@@ -85,9 +82,7 @@ fn imported_agents_plan_round_obstacles_and_emitters_relay() {
         steps: Some(3000),
         ..RunOptions::default()
     };
-    let outcome = Runner::new(direct)
-        .unwrap()
-        .run(&options, &mut (), &mut |_| {})
-        .unwrap();
-    assert_eq!(outcome.agents[0].arrival_step, None);
+    let mut sim = Simulation::with_options(&direct, options).unwrap();
+    sim.run().unwrap();
+    assert_eq!(sim.agents()[0].arrival_step, None);
 }

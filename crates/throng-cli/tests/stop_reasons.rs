@@ -6,8 +6,7 @@ mod common;
 
 use common::*;
 use predicates::prelude::*;
-use throng_sim::output::summary::StopReason;
-use throng_sim::runner::{RunOptions, Runner};
+use throng_sim::{Simulation, StopReason};
 
 const ONE_WALKS_ONE_STANDS: &str = r#"
 [simulation]
@@ -89,12 +88,10 @@ fn a_relay_spawner_releases_each_agent_after_the_previous_one_arrived() {
     let path = tmp.path().join("relay.toml");
     std::fs::write(&path, RELAY).unwrap();
     let scene = throng_scene::load(&path).unwrap();
-    let mut runner = Runner::new(scene).unwrap();
-    let outcome = runner
-        .run(&RunOptions::default(), &mut (), &mut |_| {})
-        .unwrap();
-    assert_eq!(outcome.summary.stop_reason, StopReason::AllArrived);
-    let agents = &outcome.agents;
+    let mut sim = Simulation::new(&scene).unwrap();
+    let summary = sim.run().unwrap();
+    assert_eq!(summary.stop_reason, StopReason::AllArrived);
+    let agents = sim.agents();
     assert_eq!(agents.len(), 4);
     // The first enters at its start time, 0.3 s = state 3.
     assert_eq!(agents[0].spawn_step, 3);

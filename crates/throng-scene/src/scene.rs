@@ -64,7 +64,8 @@ impl Default for Simulation {
     }
 }
 
-/// When a run ends before its step limit.
+/// When a run ends before its step limit (a setting: the simulation, `throng-sim`, applies
+/// it).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Stop {

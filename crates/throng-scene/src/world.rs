@@ -13,7 +13,8 @@ impl Scene {
     /// order, the handle of each agent (`handles[id]`), and a navigator holding
     /// each agent's plan.
     ///
-    /// Spawners are not run here: adding their agents as time passes is the runner's job.
+    /// Spawners are not run here, and the scene's stop rule is not applied: adding agents as
+    /// time passes and deciding when a run ends belong to the simulation (`throng-sim`).
     pub fn build_world(&self) -> Result<(World, Vec<AgentHandle>, Navigator), SceneError> {
         let err =
             |field: String, message: String| SceneError::new(&self.source, message).in_field(field);

@@ -8,9 +8,13 @@
 //! the new disc would overlap an agent or an obstacle is rejected and another is drawn; after
 //! [`ATTEMPTS`] rejections the agent waits for the next step, when the crowd has moved.
 
+use crate::agents::Records;
+use crate::RunError;
 use glam::Vec2;
-use throng_nav::Goal;
+use throng_core::World;
+use throng_nav::{Goal, Navigator};
 use throng_scene::rng::Rng;
+use throng_scene::{Release, Scene, SpawnerSpec};
 
 /// Positions drawn per agent and step before the agent is postponed to the next step.
 pub const ATTEMPTS: u32 = 32;
@@ -61,27 +65,105 @@ pub fn sample(region: &Goal, rng: &mut Rng) -> Vec2 {
 
 /// The state of one spawner during a run.
 #[derive(Clone, Debug)]
-pub struct SpawnerState {
-    /// Index of the spawner in the scene.
-    pub index: usize,
+struct SpawnerState {
     /// Agents emitted so far.
-    pub emitted: u32,
-    /// Index (in the runner's records) of the last agent emitted.
-    pub last: Option<usize>,
+    emitted: u32,
+    /// Index (in the run's records) of the last agent emitted.
+    last: Option<usize>,
     /// Its placement stream.
-    pub rng: Rng,
+    rng: Rng,
 }
 
-impl SpawnerState {
-    /// The state of spawner `index` of a scene with seed `seed`, before it emitted anything.
-    pub fn new(index: usize, seed: u64) -> Self {
-        SpawnerState {
-            index,
-            emitted: 0,
-            last: None,
-            rng: Rng::new(seed, index as u64),
-        }
+/// Every spawner of a scene during a run, in the scene's order.
+#[derive(Clone, Debug)]
+pub(crate) struct Spawners {
+    states: Vec<SpawnerState>,
+}
+
+impl Spawners {
+    /// The spawners of `scene`, before they emitted anything: spawner `i`'s placements come
+    /// from the stream (scene seed, `i`).
+    pub(crate) fn new(scene: &Scene) -> Self {
+        let states = (0..scene.spawners.len())
+            .map(|i| SpawnerState {
+                emitted: 0,
+                last: None,
+                rng: Rng::new(scene.simulation.seed, i as u64),
+            })
+            .collect();
+        Spawners { states }
     }
+
+    /// Whether every spawner of `specs` (the scene's) has emitted all its agents.
+    pub(crate) fn done(&self, specs: &[SpawnerSpec]) -> bool {
+        self.states
+            .iter()
+            .zip(specs)
+            .all(|(state, spec)| state.emitted >= spec.count)
+    }
+
+    /// Releases the agents due by time `t` (s) of state `step`, in spawner order, into the
+    /// world, the navigator and the records. An agent with no free place after [`ATTEMPTS`]
+    /// draws waits for the next step, and so do the rest of its spawner's.
+    pub(crate) fn release(
+        &mut self,
+        specs: &[SpawnerSpec],
+        (step, t): (u64, f64),
+        world: &mut World,
+        navigator: &mut Navigator,
+        records: &mut Records,
+    ) -> Result<(), RunError> {
+        for (state, spec) in self.states.iter_mut().zip(specs) {
+            let due = match spec.release {
+                Release::Rate(rate) => due(t, spec.start_time, rate, spec.count),
+                Release::Relay => {
+                    let previous_done = state.last.is_none_or(|r| {
+                        records
+                            .at(r)
+                            .is_some_and(|a| a.arrival_step.is_some() || a.removed_step.is_some())
+                    });
+                    relay_due(t, spec.start_time, state.emitted, previous_done).min(spec.count)
+                }
+            };
+            while state.emitted < due {
+                let radius = spec.params.radius;
+                let mut placed = None;
+                for _ in 0..ATTEMPTS {
+                    let p = sample(&spec.region, &mut state.rng);
+                    if is_free(world, p, radius) {
+                        placed = Some(p);
+                        break;
+                    }
+                }
+                // No free place now: try again next step, when the crowd has moved.
+                let Some(p) = placed else { break };
+                let handle = world
+                    .add_agent_with(p, &spec.params)
+                    .and_then(|h| spec.avoidance.apply(world, h).map(|()| h))
+                    .map_err(RunError::Spawn)?;
+                navigator.set_plan(handle, spec.plan.clone());
+                state.last =
+                    Some(records.push_spawned(handle, p, radius, spec.plan.goals.clone(), step));
+                state.emitted += 1;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether a disc of `radius` at `p` overlaps no agent and no obstacle of `world`.
+fn is_free(world: &World, p: Vec2, radius: f32) -> bool {
+    let obstacles = world.obstacles();
+    if !obstacles.is_empty()
+        && (obstacles.contains_point(p) || obstacles.distance_to_edges_near(p, radius) < radius)
+    {
+        return false;
+    }
+    world
+        .positions()
+        .iter()
+        .zip(world.radii())
+        .all(|(q, r)| p.distance(*q) >= radius + r)
 }
 
 #[cfg(test)]

@@ -4,8 +4,8 @@
 //! sorted by id within a step. Numbers are written in Rust's shortest round-trip form of the
 //! `f32` values, so the file is a bit-exact record of the run.
 
+use super::{FrameAgent, FrameSink};
 use crate::atomic::AtomicFile;
-use crate::runner::{FrameAgent, FrameSink};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 

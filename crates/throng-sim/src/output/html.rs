@@ -3,7 +3,7 @@
 //! goals and arrival, the summary), from which `throng view DIR` writes the page again out of
 //! `view.json` and `trajectories.csv`.
 
-use crate::runner::{FrameAgent, FrameSink, RunOutcome};
+use super::{FrameAgent, FrameSink, RunOutcome};
 use std::collections::BTreeMap;
 use std::io::{self, BufRead};
 use std::path::{Path, PathBuf};
@@ -53,10 +53,10 @@ impl HtmlSink {
         dir: &Path,
         scene: &Scene,
         world: &World,
-        outcome: &RunOutcome,
+        outcome: &RunOutcome<'_>,
     ) -> io::Result<Vec<PathBuf>> {
         // Agents never seen in a recorded frame still count in the page's plots.
-        for a in &outcome.agents {
+        for a in outcome.agents {
             self.index_of(a.id);
         }
         let header = header(scene, world, outcome, &self.order);
@@ -173,7 +173,7 @@ impl Goals {
 }
 
 /// The page's header of a finished run; `order` lists agent ids in frame order.
-pub fn header(scene: &Scene, world: &World, outcome: &RunOutcome, order: &[u32]) -> Header {
+pub fn header(scene: &Scene, world: &World, outcome: &RunOutcome<'_>, order: &[u32]) -> Header {
     let mut groups = vec!["agents".to_owned()];
     // A generator's kind names its group, numbered when the scene has several of a kind.
     let kinds = |kind: &str| scene.groups.iter().filter(|g| g.kind == kind).count();

@@ -10,7 +10,8 @@ pub mod sqlite;
 pub mod summary;
 pub mod svg;
 
-use crate::runner::{FrameAgent, FrameSink, RunOutcome};
+use crate::agents::AgentRecord;
+use crate::Summary;
 use geometry::Bounds;
 use glam::Vec2;
 use std::io;
@@ -18,6 +19,43 @@ use std::path::{Path, PathBuf};
 use throng_core::{ObstacleKind, World};
 use throng_nav::Goal;
 use throng_scene::Scene;
+
+/// One agent in a recorded frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameAgent {
+    /// The agent's scene id.
+    pub id: u32,
+    /// Position, m.
+    pub position: Vec2,
+    /// Velocity, m/s.
+    pub velocity: Vec2,
+}
+
+/// Receives the recorded states of a run, in step order, each sorted by agent id.
+pub trait FrameSink {
+    /// State `step` (0 = initial).
+    ///
+    /// # Errors
+    ///
+    /// The state could not be written; the run stops with [`crate::RunError::Io`].
+    fn frame(&mut self, step: u64, agents: &[FrameAgent]) -> io::Result<()>;
+}
+
+/// A sink that records nothing.
+impl FrameSink for () {
+    fn frame(&mut self, _step: u64, _agents: &[FrameAgent]) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// What a stopped run hands to its files: the summary and every agent's record.
+#[derive(Clone, Copy, Debug)]
+pub struct RunOutcome<'a> {
+    /// The numbers of `summary.json`.
+    pub summary: &'a Summary,
+    /// Every agent that took part, in order of appearance.
+    pub agents: &'a [AgentRecord],
+}
 
 /// Which optional files to write.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -80,6 +118,10 @@ pub fn scene_bounds(scene: &Scene) -> Bounds {
 
 impl Recorder {
     /// Starts the files of a run of `scene` in `dir` (which must exist).
+    ///
+    /// # Errors
+    ///
+    /// A file cannot be created in `dir`.
     pub fn create(
         dir: &Path,
         scene: &Scene,
@@ -114,11 +156,15 @@ impl Recorder {
     }
 
     /// Puts every file in place, `summary.json` last; returns their paths in that order.
+    ///
+    /// # Errors
+    ///
+    /// A file cannot be written or renamed into place.
     pub fn finish(
         self,
         scene: &Scene,
         world: &World,
-        outcome: &RunOutcome,
+        outcome: &RunOutcome<'_>,
     ) -> io::Result<Vec<PathBuf>> {
         let obstacles = obstacle_polygons(world);
         let mut written = vec![self.csv.commit()?];
@@ -126,7 +172,7 @@ impl Recorder {
             written.push(db.commit(&obstacles, scene_bounds(scene))?);
         }
         if let Some(svg) = self.svg {
-            written.push(svg.commit(&self.dir, &scene.name, &outcome.agents, &obstacles)?);
+            written.push(svg.commit(&self.dir, &scene.name, outcome.agents, &obstacles)?);
         }
         if let Some(page) = self.html {
             written.extend(page.commit(&self.dir, scene, world, outcome)?);

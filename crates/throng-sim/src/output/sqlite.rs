@@ -22,8 +22,8 @@
 //! then renamed into place.
 
 use super::geometry::{self, Bounds};
+use super::{FrameAgent, FrameSink};
 use crate::atomic::{temp_path, TempGuard};
-use crate::runner::{FrameAgent, FrameSink};
 use glam::Vec2;
 use rusqlite::{params, Connection};
 use std::collections::HashMap;
@@ -82,7 +82,7 @@ impl SqliteSink {
             .map_err(db_error)?;
         let record_every = record_every.max(1);
         // The time step as written in the scene, so that fps is 10 and not 9.99999985.
-        let dt = crate::runner::decimal_f64(time_step);
+        let dt = crate::simulation::decimal_f64(time_step);
         let fps = 1.0 / (dt * record_every as f64);
         conn.execute(
             "INSERT INTO metadata (key, value) VALUES ('version', '2'), ('fps', ?1)",

@@ -1,26 +1,9 @@
 //! `summary.json`: what happened in a run, in numbers.
 
+use crate::stop::StopReason;
 use serde::Serialize;
 use std::io;
 use std::path::{Path, PathBuf};
-
-/// Why a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum StopReason {
-    /// Every agent had arrived at its final goal and no spawner had agents left (the
-    /// scene's `stop = "all_arrived"`).
-    AllArrived,
-    /// Every agent that had a goal was at its final goal and no spawner had agents left,
-    /// but some agents never arrived anywhere: they had no goal to go to (for example
-    /// SteerSuite agents whose only goals Throng cannot follow). The run stops, as with
-    /// `all_arrived`, since nobody has anywhere left to go.
-    AllSettled,
-    /// The scene's `max_steps` was reached.
-    MaxSteps,
-    /// The `--steps N` limit of the command line was reached.
-    StepLimit,
-}
 
 /// The contents of `summary.json`. Every metric is defined in [`crate::metrics`].
 #[derive(Clone, Debug, PartialEq, Serialize)]

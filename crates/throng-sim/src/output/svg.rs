@@ -9,8 +9,9 @@
 
 use super::add_goal;
 use super::geometry::Bounds;
+use super::{FrameAgent, FrameSink};
+use crate::agents::AgentRecord;
 use crate::atomic::AtomicFile;
-use crate::runner::{AgentRecord, FrameAgent, FrameSink};
 use glam::Vec2;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
