@@ -1,4 +1,4 @@
-//! The bad-input corpus in `tests/bad_scenes/`: `NN-name.EXT` is a scene that must be refused
+//! The bad-input corpus in `testdata/bad_scenes/`: `NN-name.EXT` is a scene that must be refused
 //! and `NN-name.expected` a piece of the message it must be refused with. Each one, through
 //! the real binary: exit code 2, the message and the file's name on stderr, no panic, and no
 //! output directory left behind — for `run --out DIR`, `run` (default `./out/<name>`) and
@@ -7,11 +7,11 @@
 mod common;
 
 use common::*;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// (scene, expected substring) for every `.expected` file.
 fn corpus() -> Vec<(PathBuf, String)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_scenes");
+    let dir = bad_scenes_dir();
     let mut cases = Vec::new();
     for expected in files_with_extension(&dir, "expected") {
         let stem = expected.file_stem().unwrap().to_owned();

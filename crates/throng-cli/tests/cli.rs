@@ -60,7 +60,7 @@ fn default_output_directory_is_out_slash_scene_name() {
     // Without --quiet, but stderr is a pipe: no progress bar, nothing on stderr.
     throng(tmp.path())
         .args(["run", "--steps", "3"])
-        .arg(test_scene("spawn_exit.toml"))
+        .arg(shared_scene("spawn_exit.toml"))
         .assert()
         .success()
         .stdout(predicate::str::contains("spawn_exit"))
@@ -78,7 +78,7 @@ fn an_unwritable_output_directory_fails_with_exit_1() {
     throng(tmp.path())
         .args(["run", "--quiet", "--steps", "3", "--out"])
         .arg(file.join("sub"))
-        .arg(test_scene("spawn_exit.toml"))
+        .arg(shared_scene("spawn_exit.toml"))
         .assert()
         .code(1)
         .stderr(predicate::str::starts_with(

@@ -8,13 +8,13 @@ use std::collections::BTreeSet;
 use std::path::Path;
 use std::process::Command as Process;
 
-/// Runs `tests/scenes/spawn_exit.toml` with `extra` arguments into `out`.
+/// Runs `testdata/scenes/spawn_exit.toml` with `extra` arguments into `out`.
 fn run_spawn_exit(cwd: &Path, out: &Path, extra: &[&str]) -> serde_json::Value {
     throng(cwd)
         .args(["run", "--quiet", "--out"])
         .arg(out)
         .args(extra)
-        .arg(test_scene("spawn_exit.toml"))
+        .arg(shared_scene("spawn_exit.toml"))
         .assert()
         .success();
     summary(out)

@@ -35,14 +35,14 @@ fn every_steersuite_sample_validates_and_runs_a_hundred_steps() {
     }
 }
 
-/// The hand-made test case `tests/scenes/steersuite_routes.xml`: a trapped agent, an
+/// The hand-made test case `testdata/scenes/steersuite_routes.xml`: a trapped agent, an
 /// emitter into a box goal, an idle bystander.
 #[test]
 fn imported_agents_plan_round_obstacles_and_emitters_relay() {
     use throng_scene::Navigation;
     use throng_sim::{RunOptions, Simulation, StopReason};
 
-    let path = test_scene("steersuite_routes.xml");
+    let path = shared_scene("steersuite_routes.xml");
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("routes");
     throng(tmp.path())

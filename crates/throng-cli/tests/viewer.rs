@@ -14,7 +14,7 @@ fn run_spawn_exit(cwd: &Path, out: &Path, extra: &[&str]) {
         .args(["run", "--quiet", "--out"])
         .arg(out)
         .args(extra)
-        .arg(test_scene("spawn_exit.toml"))
+        .arg(shared_scene("spawn_exit.toml"))
         .assert()
         .success();
 }

@@ -1,11 +1,11 @@
-//! The bad-input corpus (`crates/throng-cli/tests/bad_scenes/`): every file is refused by
-//! `load` with the message its `.expected` sidecar names, the file name, and a line number
-//! wherever the problem sits at a place in the text.
+//! The bad-input corpus (`testdata/bad_scenes/`, shared with the command's tests): every
+//! file is refused by `load` with the message its `.expected` sidecar names, the file name,
+//! and a line number wherever the problem sits at a place in the text.
 
 use std::path::{Path, PathBuf};
 
 fn corpus() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../throng-cli/tests/bad_scenes")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/bad_scenes")
 }
 
 /// Errors about the file as a whole, which have no line to point at.

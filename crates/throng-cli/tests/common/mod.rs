@@ -15,7 +15,17 @@ pub fn scenes_dir() -> PathBuf {
     repo_root().join("scenes")
 }
 
-/// This crate's own test scenes.
+/// A scene of the repository's shared test data (`testdata/scenes/`).
+pub fn shared_scene(name: &str) -> PathBuf {
+    repo_root().join("testdata/scenes").join(name)
+}
+
+/// The repository's bad-input corpus (`testdata/bad_scenes/`).
+pub fn bad_scenes_dir() -> PathBuf {
+    repo_root().join("testdata/bad_scenes")
+}
+
+/// This crate's own test scenes (`tests/scenes/`).
 pub fn test_scene(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/scenes")
