@@ -36,12 +36,10 @@ fn every_steersuite_sample_validates_and_runs_a_hundred_steps() {
 }
 
 /// The hand-made test case `testdata/scenes/steersuite_routes.xml`: a trapped agent, an
-/// emitter into a box goal, an idle bystander.
+/// emitter into a box goal, an idle bystander, through the binary (the run itself is tested
+/// in throng-sim's `steersuite_routes`).
 #[test]
 fn imported_agents_plan_round_obstacles_and_emitters_relay() {
-    use throng_scene::Navigation;
-    use throng_sim::{RunOptions, Simulation, StopReason};
-
     let path = shared_scene("steersuite_routes.xml");
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("routes");
@@ -63,26 +61,4 @@ fn imported_agents_plan_round_obstacles_and_emitters_relay() {
     );
     assert_eq!(s["arrived"], 11, "{s}");
     assert_eq!(s["agents_inside_obstacle"], 0, "{s}");
-
-    let scene = throng_scene::load(&path).unwrap();
-    let mut sim = Simulation::new(&scene).unwrap();
-    let summary = sim.run().unwrap();
-    assert_eq!(summary.stop_reason, StopReason::AllSettled);
-    // The emitter's agents (ids 2..) enter one after another, each in the state after the
-    // one before it reached the box and left.
-    let relayed: Vec<_> = sim.agents().iter().filter(|a| a.id >= 2).collect();
-    assert_eq!(relayed.len(), 10);
-    for pair in relayed.windows(2) {
-        assert_eq!(pair[1].spawn_step, pair[0].removed_step.unwrap() + 1);
-    }
-    // Walking straight at its target, the trapped agent stays in the U.
-    let mut direct = scene;
-    direct.agents[0].plan.navigation = Navigation::Direct;
-    let options = RunOptions {
-        steps: Some(3000),
-        ..RunOptions::default()
-    };
-    let mut sim = Simulation::with_options(&direct, options).unwrap();
-    sim.run().unwrap();
-    assert_eq!(sim.agents()[0].arrival_step, None);
 }
