@@ -121,7 +121,7 @@ fn recorded_files_hold_every_recorded_state_and_the_summary_comes_last() {
     // Every 4th state and the last one.
     let steps: Vec<u64> = frames.iter().map(|f| f.0).collect();
     let mut expected: Vec<u64> = (0..=summary.steps).step_by(4).collect();
-    if summary.steps % 4 != 0 {
+    if !summary.steps.is_multiple_of(4) {
         expected.push(summary.steps);
     }
     assert_eq!(steps, expected);
