@@ -1,5 +1,7 @@
 //! Throng reproduces RVO2 itself: positions agree with trajectories recorded from the RVO2
-//! library (see `tools/rvo2_reference/generate.py`) on RVO2's Circle and Blocks examples.
+//! library (see `tools/rvo2_reference/generate.py`) on RVO2's Circle and Blocks examples:
+//! bit for bit through step 300 (which implies any looser agreement), and in the number of
+//! steps Circle takes to arrive.
 
 mod common;
 use common::*;
@@ -23,24 +25,6 @@ fn max_errors(name: &str, build: fn(&[Sample]) -> Scene, until: u64) -> Vec<(u64
         }
     }
     out
-}
-
-#[test]
-fn circle_agrees_with_rvo2_through_step_200() {
-    let errors = max_errors("circle", circle_scene, 200);
-    assert_eq!(errors.len(), 20);
-    for (step, err) in &errors {
-        assert!(*err < 1e-2, "step {step}: max position error {err} m");
-    }
-}
-
-#[test]
-fn blocks_agrees_with_rvo2_through_step_200() {
-    let errors = max_errors("blocks", blocks_scene, 200);
-    assert_eq!(errors.len(), 20);
-    for (step, err) in &errors {
-        assert!(*err < 1e-2, "step {step}: max position error {err} m");
-    }
 }
 
 #[test]

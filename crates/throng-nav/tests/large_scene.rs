@@ -1,8 +1,8 @@
-//! A large scene: 400 square pillars (1 600 corners). Building the roadmap and a flow field
-//! stays cheap because visibility queries go through the edge hierarchy and links are
-//! pre-filtered by tangency; the paths found are sane.
+//! A large scene: 400 square pillars (1 600 corners). The roadmap has a node at every
+//! corner, its path weaves between the pillars without touching them, and the flow field
+//! agrees with it on the distance. (How long building takes: `cargo bench -p throng-nav
+//! --bench guidance`.)
 
-use std::time::Instant;
 use throng_core::glam::Vec2;
 use throng_core::obstacles::ObstacleSet;
 use throng_core::ObstacleKind;
@@ -25,15 +25,11 @@ fn pillars(n: usize) -> ObstacleSet {
 }
 
 #[test]
-fn four_hundred_pillars_build_quickly_and_route_sanely() {
+fn four_hundred_pillars_route_sanely() {
     let set = pillars(20);
-    let t = Instant::now();
     let map = Roadmap::build(&set, 0.3, 0.1);
-    let built = t.elapsed();
-    let t = Instant::now();
     let goal = Vec2::new(97.5, 97.5);
     let field = map.field(&set, goal);
-    let solved = t.elapsed();
     let from = Vec2::new(-2.5, -2.5);
     let path = field
         .path(&map, &set, from)
@@ -43,21 +39,9 @@ fn four_hundred_pillars_build_quickly_and_route_sanely() {
     for w in path.windows(2) {
         assert!(set.segment_clear(w[0], w[1], 0.3));
     }
-    let t = Instant::now();
     let grid = FlowGrid::new(&set, Vec2::splat(-5.0), Vec2::splat(101.0), 0.15, 0.3);
     let flow = FlowField::new(&grid, &Goal::Point(goal));
-    let marched = t.elapsed();
     let s = flow.sample(&grid, from).unwrap();
-    eprintln!(
-        "400 pillars: roadmap of {} nodes and {} links built in {built:?}, shortest paths in \
-         {solved:?}; path {length:.1} m (straight {straight:.1} m); flow field of {} x {} cells \
-         in {marched:?}, distance there {:.1} m",
-        map.nodes().len(),
-        map.link_count(),
-        grid.width(),
-        grid.height(),
-        s.distance
-    );
     assert_eq!(map.nodes().len(), 1600);
     // The diagonal runs through a pillar every 5 m; the path weaves between them.
     assert!(length < straight * 1.05, "{length} vs {straight}");

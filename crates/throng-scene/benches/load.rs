@@ -1,7 +1,8 @@
 //! Loading large scenes: parsing, validation and placement, without building the world.
 //! A SteerSuite test case as big as its `scenarioSpace` (a 200 m × 200 m world, 5 000
 //! random boxes, 5 000 random agents with three random targets each), and the same in
-//! Throng's TOML (a 5 000-obstacle file and a random group of 5 000 agents).
+//! Throng's TOML (a 5 000-obstacle file and a random group of 5 000 agents), and a lattice
+//! of 40 000 touching agents.
 //!
 //! `cargo bench -p throng-scene --bench load`
 
@@ -82,6 +83,16 @@ fn bench_load(c: &mut Criterion) {
     group.bench_function("toml_5000_obstacles_5000_agents", |b| {
         b.iter(|| {
             parse_str(black_box(&toml), Format::Toml, Path::new("big.toml")).expect("it loads")
+        })
+    });
+    // 40 000 agents on a lattice, each touching its neighbours (spacing = diameter): the
+    // overlap check sees every pair at exactly the contact distance.
+    let grid = "[[groups]]\nkind = \"grid\"\norigin = [0, 0]\ncolumns = 200\nrows = 200\n\
+                spacing = 1.0\nagent_radius = 0.5\ngoal_offset = [0, 500]\n";
+    group.throughput(Throughput::Elements(40_000));
+    group.bench_function("grid_40000", |b| {
+        b.iter(|| {
+            parse_str(black_box(grid), Format::Toml, Path::new("grid.toml")).expect("it loads")
         })
     });
     group.finish();

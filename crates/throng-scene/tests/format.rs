@@ -322,8 +322,8 @@ goal = [10, 1]
 
 #[test]
 fn overlap_check_scales_to_large_grids() {
-    // 40 000 agents touching exactly (spacing = diameter) are accepted, quickly.
-    let start = std::time::Instant::now();
+    // 40 000 agents touching exactly (spacing = diameter) are accepted. (How fast: the
+    // `grid_40000` case of `cargo bench -p throng-scene --bench load`.)
     let s = ok(r#"
 [[groups]]
 kind = "grid"
@@ -335,7 +335,6 @@ agent_radius = 0.5
 goal_offset = [0, 500]
 "#);
     assert_eq!(s.agents.len(), 40_000);
-    assert!(start.elapsed().as_secs_f32() < 20.0);
     // One agent too many, at the far end, is found.
     let e = toml(
         r#"
