@@ -28,6 +28,16 @@ pub struct NavConfig {
     /// the (rounded) radius from every obstacle edge. A little under 1, so that an agent
     /// ORCA has pressed against a wall still sees along it. Default 0.9.
     pub sight_clearance: f32,
+    /// Most heap memory the roadmaps, flow grids and per-goal fields may hold together,
+    /// bytes. Default 1 GiB. A flow field costs 12 bytes a cell (a 200 m square at 0.15 m
+    /// cells: 21 MB), a roadmap field 8 bytes a node. When a new field would not fit, the
+    /// fields not used in the current update are dropped, least recently used first (and
+    /// rebuilt, bit for bit the same, if needed again). A flow-field agent whose field
+    /// still does not fit follows the roadmap instead, and is reported in
+    /// [`NavEvents::over_budget`](crate::NavEvents::over_budget). Roadmap fields needed in
+    /// the current update are always kept, so the roadmap fallback can pass the budget by
+    /// 8 bytes a node for each distinct goal.
+    pub memory_budget: usize,
 }
 
 impl Default for NavConfig {
@@ -39,6 +49,7 @@ impl Default for NavConfig {
             help_stalled: false,
             radius_quantum: 0.05,
             sight_clearance: 0.9,
+            memory_budget: 1 << 30,
         }
     }
 }

@@ -93,6 +93,21 @@ pub struct FlowSample {
 }
 
 impl FlowGrid {
+    /// Heap memory a grid of `cells` cells holds, bytes.
+    pub fn bytes_for(cells: usize) -> usize {
+        cells.saturating_mul(std::mem::size_of::<bool>())
+    }
+
+    /// Heap memory this grid holds, bytes.
+    pub fn bytes(&self) -> usize {
+        Self::bytes_for(self.blocked.len())
+    }
+
+    /// Heap memory one [`FlowField`] over this grid holds, bytes (known before it is built).
+    pub fn field_bytes(&self) -> usize {
+        FlowField::bytes_for(self.blocked.len())
+    }
+
     /// Lays cells of side `cell` (m) over `[min, max]` (m) and marks those an agent of
     /// `radius` (m) cannot stand in.
     pub fn new(obstacles: &ObstacleSet, min: Vec2, max: Vec2, cell: f32, radius: f32) -> Self {
@@ -299,6 +314,17 @@ fn eikonal(a: f32, b: f32, h: f32) -> f32 {
 }
 
 impl FlowField {
+    /// Heap memory a field over `cells` cells holds, bytes: a distance and a direction per
+    /// cell.
+    pub fn bytes_for(cells: usize) -> usize {
+        cells.saturating_mul(std::mem::size_of::<f32>() + std::mem::size_of::<Vec2>())
+    }
+
+    /// Heap memory this field holds, bytes.
+    pub fn bytes(&self) -> usize {
+        Self::bytes_for(self.dist.len())
+    }
+
     /// Solves the distance field to `goal` over the free cells of `grid` by fast marching.
     /// Cells that cannot reach the goal keep an infinite distance.
     pub fn new(grid: &FlowGrid, goal: &Goal) -> Self {

@@ -57,19 +57,37 @@ pub(crate) struct Steer {
     pub node: Option<u32>,
 }
 
+/// A cached field and the navigator update that last used it.
+#[derive(Clone, Debug)]
+struct Cached<T> {
+    field: T,
+    last_used: u64,
+}
+
 #[derive(Clone, Debug)]
 struct RoadmapEntry {
     map: Roadmap,
-    fields: BTreeMap<GoalKey, RoadmapField>,
+    fields: BTreeMap<GoalKey, Cached<RoadmapField>>,
 }
 
 #[derive(Clone, Debug)]
 struct FlowEntry {
     grid: FlowGrid,
-    fields: BTreeMap<GoalKey, FlowField>,
+    fields: BTreeMap<GoalKey, Cached<FlowField>>,
 }
 
-/// Caches built lazily from the world's obstacles.
+/// A flow field was needed that does not fit in [`NavConfig::memory_budget`], even after
+/// dropping every field not used in this update.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct OverBudget;
+
+/// Caches built lazily from the world's obstacles, within a memory budget.
+///
+/// Fields (one per goal) are dropped least recently used first when a new one would not
+/// fit; a field used in the current update is never dropped, so agents cannot make each
+/// other rebuild theirs within one update. Roadmaps and flow grids (one per radius class)
+/// are kept. Dropping a field never changes a result: a field rebuilt later is bit for bit
+/// the one dropped.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Guidance {
     /// (obstacles, vertices) when the caches were built.
@@ -78,16 +96,35 @@ pub(crate) struct Guidance {
     flows: BTreeMap<u32, FlowEntry>,
     /// Bounding box of every goal ever planned, m.
     goal_bounds: Option<(Vec2, Vec2)>,
+    /// Heap memory of every cached roadmap, grid and field, bytes.
+    bytes: usize,
+    /// The most `bytes` has been.
+    peak_bytes: usize,
+    /// Navigator updates begun so far.
+    tick: u64,
 }
 
 impl Guidance {
-    /// Drops everything.
+    /// Drops everything but the goal bounds and the figures.
     pub fn clear(&mut self) {
-        let goal_bounds = self.goal_bounds;
-        *self = Guidance {
-            goal_bounds,
-            ..Guidance::default()
-        };
+        self.roadmaps.clear();
+        self.flows.clear();
+        self.bytes = 0;
+    }
+
+    /// Starts a navigator update: fields used from now on are this update's.
+    pub fn begin_update(&mut self) {
+        self.tick += 1;
+    }
+
+    /// Heap memory of the caches now, bytes.
+    pub fn bytes(&self) -> usize {
+        self.bytes
+    }
+
+    /// The most heap memory the caches have held, bytes.
+    pub fn peak_bytes(&self) -> usize {
+        self.peak_bytes
     }
 
     /// Drops the caches if obstacles were added since they were built.
@@ -116,13 +153,56 @@ impl Guidance {
                 .values()
                 .all(|f| lo.cmpge(f.grid.origin()).all() && hi.cmplt(f.grid.max()).all());
             if !covered {
-                self.flows.clear();
+                for entry in std::mem::take(&mut self.flows).into_values() {
+                    self.bytes -= flow_entry_bytes(&entry);
+                }
             }
             self.goal_bounds = Some(match self.goal_bounds {
                 None => (lo, hi),
                 Some((a, b)) => (a.min(lo), b.max(hi)),
             });
         }
+    }
+
+    /// Counts `bytes` more as cached.
+    fn grow(&mut self, bytes: usize) {
+        self.bytes += bytes;
+        self.peak_bytes = self.peak_bytes.max(self.bytes);
+    }
+
+    /// Drops least recently used fields not used in this update until `need` more bytes
+    /// fit in `budget`. Returns whether they fit.
+    fn make_room(&mut self, need: usize, budget: usize) -> bool {
+        while self.bytes.saturating_add(need) > budget {
+            // The oldest field of all, ties broken by kind, class and goal: deterministic.
+            let roadmap = self
+                .roadmaps
+                .iter()
+                .flat_map(|(&c, e)| e.fields.iter().map(move |(&k, f)| (f.last_used, 0, c, k)));
+            let flow = self
+                .flows
+                .iter()
+                .flat_map(|(&c, e)| e.fields.iter().map(move |(&k, f)| (f.last_used, 1, c, k)));
+            let Some((used, kind, class, key)) = roadmap.chain(flow).min() else {
+                return false;
+            };
+            if used >= self.tick {
+                return false;
+            }
+            let freed = if kind == 0 {
+                self.roadmaps
+                    .get_mut(&class)
+                    .and_then(|e| e.fields.remove(&key))
+                    .map_or(0, |f| f.field.bytes())
+            } else {
+                self.flows
+                    .get_mut(&class)
+                    .and_then(|e| e.fields.remove(&key))
+                    .map_or(0, |f| f.field.bytes())
+            };
+            self.bytes -= freed;
+        }
+        true
     }
 
     /// Roadmap guidance for the agent of `query`; `avoid` is a roadmap node it must not
@@ -142,16 +222,31 @@ impl Guidance {
             position: p,
         } = *query;
         let goal = &goal;
-        let entry = self.roadmaps.entry(class).or_insert_with(|| RoadmapEntry {
-            map: Roadmap::build(obstacles, radius, config.roadmap.margin),
-            fields: BTreeMap::new(),
-        });
+        if !self.roadmaps.contains_key(&class) {
+            let map = Roadmap::build(obstacles, radius, config.roadmap.margin);
+            self.grow(map.bytes());
+            let fields = BTreeMap::new();
+            self.roadmaps.insert(class, RoadmapEntry { map, fields });
+        }
         let target = goal.target();
+        let key = GoalKey::of(&Goal::Point(target));
+        let tick = self.tick;
+        let nodes = self.roadmaps.get(&class)?.map.nodes().len();
+        if !self.roadmaps.get(&class)?.fields.contains_key(&key) {
+            // Roadmap fields are small (8 bytes a node) and the fallback of flow fields that
+            // do not fit: one needed now is built even if nothing can be dropped for it.
+            let need = RoadmapField::bytes_for(nodes);
+            self.make_room(need, config.memory_budget);
+            self.grow(need);
+        }
+        let entry = self.roadmaps.get_mut(&class)?;
         let map = &entry.map;
-        let field = entry
-            .fields
-            .entry(GoalKey::of(&Goal::Point(target)))
-            .or_insert_with(|| map.field(obstacles, target));
+        let cached = entry.fields.entry(key).or_insert_with(|| Cached {
+            field: map.field(obstacles, target),
+            last_used: tick,
+        });
+        cached.last_used = tick;
+        let field = &cached.field;
         let aim = steer_point(goal, p);
         let clearance = config.sight_clearance * radius;
         let wp = map.waypoint(field, obstacles, p, aim, clearance, avoid, scratch)?;
@@ -167,14 +262,15 @@ impl Guidance {
 
     /// Flow-field guidance for the agent of `query`; `detour` follows the best nearby cell
     /// instead of the interpolated field (a stalled agent's re-plan). `None` off the grid or
-    /// when the goal cannot be reached from the agent's position.
+    /// when the goal cannot be reached from the agent's position; [`OverBudget`] when its
+    /// field is not cached and does not fit in the memory budget.
     pub fn flow(
         &mut self,
         world: &World,
         config: &NavConfig,
         query: &AgentQuery,
         detour: bool,
-    ) -> Option<Steer> {
+    ) -> Result<Option<Steer>, OverBudget> {
         let AgentQuery {
             class,
             radius,
@@ -186,33 +282,49 @@ impl Guidance {
         let aim = steer_point(goal, p);
         let clearance = config.sight_clearance * radius;
         if obstacles.segment_clear(p, aim, clearance) {
-            return Some(Steer {
+            return Ok(Some(Steer {
                 heading: goal_heading(goal, aim),
                 remaining: p.distance(aim),
                 node: None,
-            });
+            }));
         }
-        let goal_bounds = self.goal_bounds;
-        let entry = self.flows.entry(class).or_insert_with(|| {
-            let (lo, hi) = world_extent(world, goal_bounds);
+        if !self.flows.contains_key(&class) {
+            let (lo, hi) = world_extent(world, self.goal_bounds);
             let pad = Vec2::splat(config.flow_field.margin.max(0.0) + radius);
             let (lo, hi) = (lo - pad, hi + pad);
             let cell = config.flow_field.cell_for(radius, hi - lo);
-            FlowEntry {
-                grid: FlowGrid::new(obstacles, lo, hi, cell, radius),
-                fields: BTreeMap::new(),
-            }
-        });
-        let grid = &entry.grid;
-        if !grid.contains(p) {
-            return None;
+            let grid = FlowGrid::new(obstacles, lo, hi, cell, radius);
+            self.grow(grid.bytes());
+            let fields = BTreeMap::new();
+            self.flows.insert(class, FlowEntry { grid, fields });
         }
-        let field = entry
-            .fields
-            .entry(GoalKey::of(goal))
-            .or_insert_with(|| FlowField::new(grid, goal));
+        let key = GoalKey::of(goal);
+        let tick = self.tick;
+        let Some(entry) = self.flows.get(&class) else {
+            return Ok(None);
+        };
+        if !entry.grid.contains(p) {
+            return Ok(None);
+        }
+        if !entry.fields.contains_key(&key) {
+            let need = entry.grid.field_bytes();
+            if !self.make_room(need, config.memory_budget) {
+                return Err(OverBudget);
+            }
+            self.grow(need);
+        }
+        let Some(entry) = self.flows.get_mut(&class) else {
+            return Ok(None);
+        };
+        let grid = &entry.grid;
+        let cached = entry.fields.entry(key).or_insert_with(|| Cached {
+            field: FlowField::new(grid, goal),
+            last_used: tick,
+        });
+        cached.last_used = tick;
+        let field = &cached.field;
         let sample = if detour { None } else { field.sample(grid, p) };
-        match sample {
+        Ok(match sample {
             Some(s) if s.direction != throng_core::glam::Vec2::ZERO => Some(Steer {
                 heading: Heading::Along(s.direction),
                 remaining: s.distance,
@@ -220,14 +332,13 @@ impl Guidance {
             }),
             _ => {
                 let rings = (2.0 * radius / grid.cell_size()).ceil() as usize + 1;
-                let (c, cost) = field.best_nearby(grid, p, rings)?;
-                Some(Steer {
+                field.best_nearby(grid, p, rings).map(|(c, cost)| Steer {
                     heading: Heading::Toward(c),
                     remaining: cost,
                     node: None,
                 })
             }
-        }
+        })
     }
 }
 
@@ -269,4 +380,14 @@ fn world_extent(world: &World, goals: Option<(Vec2, Vec2)>) -> (Vec2, Vec2) {
         return (Vec2::ZERO, Vec2::ZERO);
     }
     (lo, hi)
+}
+
+/// Heap memory of a flow grid and its fields, bytes.
+fn flow_entry_bytes(entry: &FlowEntry) -> usize {
+    entry.grid.bytes()
+        + entry
+            .fields
+            .values()
+            .map(|f| f.field.bytes())
+            .sum::<usize>()
 }

@@ -16,7 +16,7 @@
 
 use crate::config::NavConfig;
 use crate::goal::{direct_velocity, Goal, Navigation, OnArrival};
-use crate::guidance::{AgentQuery, Guidance, Heading, Steer};
+use crate::guidance::{AgentQuery, Guidance, Heading, OverBudget, Steer};
 use crate::stall::StallTracker;
 use throng_core::glam::Vec2;
 use throng_core::math::normalize;
@@ -105,6 +105,10 @@ pub struct NavEvents {
     /// last [`StallConfig::window`](crate::StallConfig::window) seconds. An agent that stays
     /// stuck is listed again after every further window.
     pub stalled: Vec<AgentHandle>,
+    /// Flow-field agents whose field did not fit in [`NavConfig::memory_budget`]: they
+    /// follow the roadmap from now on (their plan's navigation becomes
+    /// [`Navigation::Roadmap`]).
+    pub over_budget: Vec<AgentHandle>,
 }
 
 impl NavEvents {
@@ -113,6 +117,7 @@ impl NavEvents {
         self.finished.clear();
         self.removed.clear();
         self.stalled.clear();
+        self.over_budget.clear();
     }
 }
 
@@ -127,6 +132,8 @@ pub struct Navigator {
     guidance: Guidance,
     /// Distinct agents that ever stalled.
     stalled_total: usize,
+    /// Agents switched from flow fields to the roadmap by the memory budget.
+    over_budget_total: usize,
     /// Working memory of the roadmap's waypoint choice.
     scratch: Vec<(f32, u32)>,
 }
@@ -160,6 +167,22 @@ impl Navigator {
     /// removed).
     pub fn stalled_count(&self) -> usize {
         self.stalled_total
+    }
+
+    /// Number of flow-field agents switched to the roadmap because their field did not fit
+    /// in [`NavConfig::memory_budget`] (including agents since removed).
+    pub fn over_budget_count(&self) -> usize {
+        self.over_budget_total
+    }
+
+    /// Heap memory the roadmaps, flow grids and fields hold now, bytes.
+    pub fn cache_bytes(&self) -> usize {
+        self.guidance.bytes()
+    }
+
+    /// The most heap memory the roadmaps, flow grids and fields have held, bytes.
+    pub fn peak_cache_bytes(&self) -> usize {
+        self.guidance.peak_bytes()
     }
 
     /// Whether `agent` is stalled now: its last progress window ended without progress and
@@ -218,12 +241,14 @@ impl Navigator {
     /// needs them, and rebuilt if obstacles have been added since.
     pub fn update(&mut self, world: &mut World, events: &mut NavEvents) {
         self.guidance.sync(world.obstacles());
+        self.guidance.begin_update();
         let now = world.time();
         let config = self.config;
         let Navigator {
             states,
             guidance,
             stalled_total,
+            over_budget_total,
             scratch,
             gone,
             ..
@@ -256,7 +281,16 @@ impl Navigator {
                 goal: state.plan.goals[state.current],
                 position,
             };
-            let steer = state.steer(guidance, world, &config, &query, now, scratch);
+            let steer = match state.steer(guidance, world, &config, &query, now, scratch) {
+                Ok(steer) => steer,
+                Err(OverBudget) => {
+                    events.over_budget.push(handle);
+                    *over_budget_total += 1;
+                    state.plan.navigation = Navigation::Roadmap;
+                    state.new_goal();
+                    guidance.roadmap(world.obstacles(), &config, &query, None, scratch)
+                }
+            };
             let goal = query.goal;
             let speed = state.plan.pref_speed;
             let straight = position.distance(goal.nearest_point(position));
@@ -328,7 +362,8 @@ impl PlanState {
         Arrival::Going
     }
 
-    /// Where the agent's guidance steers it, if anywhere but straight at the goal.
+    /// Where the agent's guidance steers it, if anywhere but straight at the goal;
+    /// [`OverBudget`] if its flow field does not fit in the memory budget.
     fn steer(
         &mut self,
         guidance: &mut Guidance,
@@ -337,9 +372,9 @@ impl PlanState {
         query: &AgentQuery,
         now: f64,
         scratch: &mut Vec<(f32, u32)>,
-    ) -> Option<Steer> {
+    ) -> Result<Option<Steer>, OverBudget> {
         let detouring = now < self.detour_until;
-        match self.plan.navigation {
+        Ok(match self.plan.navigation {
             Navigation::Direct if self.direct_detour => {
                 let s = guidance.roadmap(world.obstacles(), config, query, None, scratch);
                 // The detour ends when the goal is in sight (or no roadmap helps).
@@ -354,8 +389,8 @@ impl PlanState {
                 let avoid = if detouring { self.avoid } else { None };
                 guidance.roadmap(world.obstacles(), config, query, avoid, scratch)
             }
-            Navigation::FlowField => guidance.flow(world, config, query, detouring),
-        }
+            Navigation::FlowField => guidance.flow(world, config, query, detouring)?,
+        })
     }
 
     /// A stalled agent's re-plan: a roadmap agent avoids the waypoint it was stuck on for a

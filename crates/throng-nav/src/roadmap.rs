@@ -174,6 +174,13 @@ impl Roadmap {
         &self.nodes
     }
 
+    /// Heap memory this roadmap holds, bytes.
+    pub fn bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<Vec2>()
+            + self.offsets.len() * std::mem::size_of::<u32>()
+            + self.links.len() * std::mem::size_of::<(u32, f32)>()
+    }
+
     /// Number of links (each counted once).
     pub fn link_count(&self) -> usize {
         self.links.len() / 2
@@ -307,6 +314,17 @@ impl Roadmap {
 }
 
 impl RoadmapField {
+    /// Heap memory a field over a roadmap of `nodes` nodes holds, bytes: a distance and a
+    /// next node per node.
+    pub fn bytes_for(nodes: usize) -> usize {
+        nodes.saturating_mul(std::mem::size_of::<f32>() + std::mem::size_of::<u32>())
+    }
+
+    /// Heap memory this field holds, bytes.
+    pub fn bytes(&self) -> usize {
+        Self::bytes_for(self.dist.len())
+    }
+
     /// The goal point, m.
     pub fn goal(&self) -> Vec2 {
         self.goal
