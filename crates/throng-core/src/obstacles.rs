@@ -182,6 +182,63 @@ fn segments_cross(a0: Vec2, a1: Vec2, b0: Vec2, b1: Vec2) -> bool {
     on(b0, b1, a0, d1) || on(b0, b1, a1, d2) || on(a0, a1, b0, d3) || on(a0, a1, b1, d4)
 }
 
+/// The first vertex that repeats an earlier one, as (the earliest equal vertex, it): the
+/// same answer as comparing every vertex with all before it, in O(n log n).
+fn first_repeat(vertices: &[Vec2]) -> Option<(usize, usize)> {
+    // `+ 0.0` makes -0 and 0 one key, as `==` does.
+    let key = |i: usize| {
+        let v = vertices[i];
+        ((v.x + 0.0).to_bits(), (v.y + 0.0).to_bits())
+    };
+    let mut order: Vec<usize> = (0..vertices.len()).collect();
+    order.sort_unstable_by_key(|&i| (key(i), i));
+    order
+        .chunk_by(|&i, &j| key(i) == key(j))
+        .filter(|group| group.len() > 1)
+        .map(|group| (group[0], group[1]))
+        .min_by_key(|&(_, second)| second)
+}
+
+/// The first pair of non-adjacent edges that cross or touch, as (a, b) with a < b, edge
+/// `i` running from vertex `i` to the next: the same answer as testing every pair in
+/// order. A sweep along x tests only edges whose x-ranges overlap, so a polygon of
+/// 100 000 vertices is checked in O(n log n) plus the pairs it must test.
+fn first_crossing(vertices: &[Vec2]) -> Option<(usize, usize)> {
+    let n = vertices.len();
+    let ends = |i: usize| (vertices[i], vertices[(i + 1) % n]);
+    let x_range = |i: usize| {
+        let (a, b) = ends(i);
+        (a.x.min(b.x), a.x.max(b.x))
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_unstable_by(|&i, &j| x_range(i).0.total_cmp(&x_range(j).0).then(i.cmp(&j)));
+    let mut active: Vec<usize> = Vec::new();
+    let mut first: Option<(usize, usize)> = None;
+    for &i in &order {
+        let lo = x_range(i).0;
+        active.retain(|&j| x_range(j).1 >= lo);
+        let (p, q) = ends(i);
+        let (y_lo, y_hi) = (p.y.min(q.y), p.y.max(q.y));
+        for &j in &active {
+            let (a, b) = (i.min(j), i.max(j));
+            // Adjacent edges share a vertex by construction; skip them.
+            if b == a + 1 || (a == 0 && b == n - 1) || first.is_some_and(|f| f <= (a, b)) {
+                continue;
+            }
+            let (r, s) = ends(j);
+            if r.y.max(s.y) < y_lo || r.y.min(s.y) > y_hi {
+                continue;
+            }
+            let ((a0, a1), (b0, b1)) = (ends(a), ends(b));
+            if segments_cross(a0, a1, b0, b1) {
+                first = Some((a, b));
+            }
+        }
+        active.push(i);
+    }
+    first
+}
+
 /// Checks a vertex list for use as an obstacle of the given kind.
 pub fn validate_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(), ObstacleError> {
     let min = match kind {
@@ -204,13 +261,8 @@ pub fn validate_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(), Obs
     {
         return Err(ObstacleError::VertexOutOfRange { index });
     }
-    for second in 1..vertices.len() {
-        if let Some(first) = vertices[..second]
-            .iter()
-            .position(|v| *v == vertices[second])
-        {
-            return Err(ObstacleError::RepeatedVertex { first, second });
-        }
+    if let Some((first, second)) = first_repeat(vertices) {
+        return Err(ObstacleError::RepeatedVertex { first, second });
     }
     let n = vertices.len();
     let edges = if n == 2 { 1 } else { n };
@@ -222,6 +274,10 @@ pub fn validate_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(), Obs
     }
     if vertices.len() == 2 {
         return Ok(());
+    }
+    // A bow tie is reported as crossing itself, before its winding or area say anything.
+    if let Some((edge_a, edge_b)) = first_crossing(vertices) {
+        return Err(ObstacleError::SelfIntersecting { edge_a, edge_b });
     }
     let area2 = signed_area2(vertices);
     let extent = vertices
@@ -241,25 +297,6 @@ pub fn validate_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(), Obs
             expected: kind.winding(),
             got,
         });
-    }
-    for a in 0..n {
-        for b in a + 1..n {
-            // Adjacent edges share a vertex by construction; skip them.
-            if b == a + 1 || (a == 0 && b == n - 1) {
-                continue;
-            }
-            if segments_cross(
-                vertices[a],
-                vertices[(a + 1) % n],
-                vertices[b],
-                vertices[(b + 1) % n],
-            ) {
-                return Err(ObstacleError::SelfIntersecting {
-                    edge_a: a,
-                    edge_b: b,
-                });
-            }
-        }
     }
     Ok(())
 }
@@ -774,6 +811,71 @@ mod tests {
             Err(ObstacleError::SelfIntersecting { .. }) | Err(ObstacleError::ZeroArea)
         ));
         assert!(set.is_empty());
+    }
+
+    #[test]
+    fn a_bow_tie_is_reported_as_crossing_itself_whatever_its_winding() {
+        // More area on the clockwise side: the winding check alone would say "clockwise".
+        let bowtie = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(4.0, 3.0),
+            Vec2::new(4.0, 0.0),
+            Vec2::new(0.0, 1.0),
+        ];
+        for kind in [ObstacleKind::Solid, ObstacleKind::Boundary] {
+            assert_eq!(
+                validate_polygon(&bowtie, kind),
+                Err(ObstacleError::SelfIntersecting {
+                    edge_a: 0,
+                    edge_b: 2
+                })
+            );
+        }
+    }
+
+    /// Every vertex against all before it: the plain form of [`first_repeat`].
+    fn first_repeat_plain(vertices: &[Vec2]) -> Option<(usize, usize)> {
+        (1..vertices.len()).find_map(|second| {
+            vertices[..second]
+                .iter()
+                .position(|v| *v == vertices[second])
+                .map(|first| (first, second))
+        })
+    }
+
+    /// Every pair of non-adjacent edges in order: the plain form of [`first_crossing`].
+    fn first_crossing_plain(v: &[Vec2]) -> Option<(usize, usize)> {
+        let n = v.len();
+        (0..n).find_map(|a| {
+            (a + 1..n).find_map(|b| {
+                let adjacent = b == a + 1 || (a == 0 && b == n - 1);
+                (!adjacent && segments_cross(v[a], v[(a + 1) % n], v[b], v[(b + 1) % n]))
+                    .then_some((a, b))
+            })
+        })
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+
+        /// Random vertex lists on a small lattice (so that repeats, touching and collinear
+        /// overlaps are common) and off it: the sweep and the sort find what the plain
+        /// pairwise tests find.
+        #[test]
+        fn the_fast_polygon_checks_agree_with_the_pairwise_ones(
+            points in proptest::collection::vec((-4i32..=4, -4i32..=4, 0u8..4), 3..24),
+            scale in proptest::prop_oneof![proptest::strategy::Just(1.0f32), 0.001f32..1000.0],
+        ) {
+            let v: Vec<Vec2> = points
+                .iter()
+                .map(|&(x, y, jitter)| {
+                    let off = if jitter == 0 { 0.37 } else { 0.0 };
+                    Vec2::new(x as f32 + off, y as f32) * scale
+                })
+                .collect();
+            proptest::prop_assert_eq!(first_repeat(&v), first_repeat_plain(&v));
+            proptest::prop_assert_eq!(first_crossing(&v), first_crossing_plain(&v));
+        }
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! A SteerSuite test case as big as its `scenarioSpace` (a 200 m × 200 m world, 5 000
 //! random boxes, 5 000 random agents with three random targets each), and the same in
 //! Throng's TOML (a 5 000-obstacle file and a random group of 5 000 agents), and a lattice
-//! of 40 000 touching agents.
+//! of 40 000 touching agents, and one polygon of 100 000 vertices.
 //!
 //! `cargo bench -p throng-scene --bench load`
 
@@ -93,6 +93,21 @@ fn bench_load(c: &mut Criterion) {
     group.bench_function("grid_40000", |b| {
         b.iter(|| {
             parse_str(black_box(grid), Format::Toml, Path::new("grid.toml")).expect("it loads")
+        })
+    });
+    // One polygon of 100 000 vertices (a boundary circle of radius 1 km round one agent):
+    // the repeated-vertex and self-crossing checks.
+    let mut polygon = String::from("[[agents]]\nposition = [0, 0]\ngoal = [10, 0]\n[[obstacles]]\nkind = \"boundary\"\nvertices = [");
+    for k in 0..100_000 {
+        // Clockwise, as a boundary runs.
+        let a = -std::f64::consts::TAU * k as f64 / 100_000.0;
+        polygon += &format!("[{:.4}, {:.4}],", 1000.0 * a.cos(), 1000.0 * a.sin());
+    }
+    polygon += "]\n";
+    group.throughput(Throughput::Elements(100_000));
+    group.bench_function("polygon_100000_vertices", |b| {
+        b.iter(|| {
+            parse_str(black_box(&polygon), Format::Toml, Path::new("ring.toml")).expect("it loads")
         })
     });
     group.finish();
