@@ -190,10 +190,22 @@ impl DiscIndex {
                 *best = Some((k, gap));
             }
         };
-        // Look ever wider, until what lies further cannot be nearer than the best found.
+        if self.discs.is_empty() {
+            return None;
+        }
+        // Look ever wider, until what lies further cannot be nearer than the best found, or
+        // the search square holds every occupied cell (from a probe outside their box too).
         let mut reach = (self.cell as f32).max(radius + self.widest);
         let span = (self.hi.0 - self.lo.0).max(self.hi.1 - self.lo.1) as f64 + 2.0;
-        let far = (span * self.cell) as f32;
+        let (lo, hi) = (
+            DVec2::new(self.lo.0 as f64, self.lo.1 as f64) * self.cell,
+            DVec2::new(self.hi.0 as f64 + 1.0, self.hi.1 as f64 + 1.0) * self.cell,
+        );
+        let q = p.as_dvec2();
+        let outside = (lo - q).max(q - hi).max(DVec2::ZERO).max_element();
+        // A probe that is not finite searches the box's span only (and must not loop).
+        let outside = if outside.is_finite() { outside } else { 0.0 };
+        let far = ((span * self.cell) + outside) as f32;
         loop {
             self.for_each_candidate(p, reach, |k| consider(k, &mut best));
             let done = best.is_some_and(|(_, g)| g + radius + self.widest <= reach);
