@@ -31,7 +31,7 @@
 //!
 //! Layout: [`params`] (units and defaults), [`handle`] (generational handles), [`agents`]
 //! (the columns), [`obstacles`] (validation, preprocessing, index), [`grid`] (neighbour
-//! index and k-nearest query, with `select`, its sorting network), [`orca`]
+//! index, its k-nearest query, fast and plain, and radius queries), [`orca`]
 //! (half-planes), [`lp`] (linear programs), [`pipeline`] (the step's stages),
 //! [`separation`] (Throng mode's overlap separation) and [`world`] (everything owned
 //! together).
@@ -49,7 +49,6 @@ pub mod obstacles;
 pub mod orca;
 pub mod params;
 pub mod pipeline;
-mod select;
 pub mod separation;
 pub mod world;
 
