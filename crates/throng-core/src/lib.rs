@@ -47,6 +47,7 @@ pub mod lp;
 pub mod math;
 pub mod obstacles;
 pub mod orca;
+mod pairs;
 pub mod params;
 pub mod pipeline;
 pub mod separation;

@@ -6,6 +6,7 @@
 
 use crate::math::{abs_sq, det, div, dot, normalize, scale, Line, RVO_EPSILON};
 use crate::obstacles::ObstacleVertex;
+use crate::pairs::separating_direction;
 use glam::Vec2;
 
 /// The state of the agent whose lines are built.
@@ -235,21 +236,6 @@ fn right_leg(rel: Vec2, leg: f32, radius: f32, dist_sq: f32) -> Vec2 {
         Vec2::new(rel.x * leg + rel.y * radius, -rel.x * radius + rel.y * leg),
         dist_sq,
     )
-}
-
-/// The unit direction in which the agent should move, relative to the other, to separate
-/// two discs whose centres are `relative_position` apart (the other minus the agent): away
-/// from the other, however small the distance; for exactly coincident centres, along x, the
-/// agent with the smaller insertion `order` going left. Deterministic, never NaN.
-pub fn separating_direction(relative_position: Vec2, order: u32, other_order: u32) -> Vec2 {
-    let away = normalize(-relative_position);
-    if away != Vec2::ZERO {
-        away
-    } else if order < other_order {
-        Vec2::new(-1.0, 0.0)
-    } else {
-        Vec2::new(1.0, 0.0)
-    }
 }
 
 /// The other agent of a pair, as seen by the agent whose line is built.

@@ -1,8 +1,11 @@
-//! The step, stage by stage: rebuild the neighbour index, compute every agent's new velocity
-//! (neighbour queries, ORCA half-planes, linear program), then integrate.
+//! The step, stage by stage ([`step`] lists them): rebuild the neighbour index; for every
+//! agent, in parallel, find its neighbours, solve for its new velocity (ORCA half-planes,
+//! linear program) and keep it off the obstacles; integrate; then, in Throng mode, push
+//! apart the agents that still overlap (the `separation` module).
 //!
 //! Each agent's new velocity depends only on the state before the step, and its neighbour
 //! set is defined by a total order, so the result is the same on any number of threads.
+//! What a stage hands the next is passed explicitly, in [`StepBuffers`].
 
 use crate::agents::AgentColumns;
 use crate::grid::{AgentNeighbor, EntryExtra, Grid, GridEntry, QueryScratch};
@@ -10,13 +13,14 @@ use crate::lp::{solve_velocity, Arithmetic};
 use crate::math::{abs_sq, dot, Line};
 use crate::obstacles::ObstacleSet;
 use crate::orca::{agent_line, obstacle_lines, AgentState, OtherAgent};
+use crate::pairs::{responsibility, separating_direction};
 use crate::params::StepParams;
-pub use crate::separation::{separate_overlaps, SeparationScratch};
+use crate::separation::{separate_overlaps, SeparationScratch};
 use glam::Vec2;
 use rayon::prelude::*;
 use std::cell::RefCell;
 
-/// Per-thread working memory of the velocity stage, kept between steps so that the step
+/// Per-thread working memory of stage 2 (the per-agent velocity), kept between steps so that the step
 /// allocates nothing once the buffers have grown.
 #[derive(Default)]
 pub struct Scratch {
@@ -52,22 +56,6 @@ pub const ONCOMING_COS: f32 = 0.5;
 /// balance two or more threads.
 const CHUNK: usize = 256;
 
-/// The share of the avoidance an agent of priority `mine` takes on against one of priority
-/// `theirs`: `theirs / (mine + theirs)`, one half between equals (RVO2's reciprocity).
-#[inline(always)]
-pub fn responsibility(mine: f32, theirs: f32) -> f32 {
-    if mine == theirs {
-        // Between equals, without a division (`p / (p + p)` is one half anyway).
-        return 0.5;
-    }
-    let total = mine + theirs;
-    if total > 0.0 {
-        theirs / total
-    } else {
-        0.5
-    }
-}
-
 /// Stage 1: rebuilds the neighbour grid from the current positions.
 pub fn rebuild_index(agents: &AgentColumns, grid: &mut Grid) {
     let summary = agents.summary();
@@ -88,7 +76,8 @@ pub fn cell_occupancy(k: usize) -> f32 {
 
 const OCCUPANCY_MARGIN: f32 = 1.3;
 
-/// Finds the agent and obstacle neighbours of the agent at grid entry `e` into `scratch`.
+/// Stage 2, per agent: finds the agent and obstacle neighbours of the agent at grid entry
+/// `e` into `scratch`.
 pub fn find_neighbors(
     agents: &AgentColumns,
     obstacles: &ObstacleSet,
@@ -113,8 +102,9 @@ pub fn find_neighbors(
     );
 }
 
-/// Builds the ORCA lines of the agent at grid entry `e` from the neighbours in `scratch`
-/// and solves for its new velocity.
+/// Stage 2, per agent: builds the ORCA lines of the agent at grid entry `e` from the
+/// neighbours in `scratch` and solves for its new velocity, m/s (before
+/// [`keep_off_obstacles`]).
 pub fn solve_agent(
     agents: &AgentColumns,
     obstacles: &ObstacleSet,
@@ -245,17 +235,7 @@ pub fn solve_agent(
             );
         }
     }
-    if params.rvo2_compatible || scratch.obstacle_neighbors.is_empty() {
-        velocity
-    } else {
-        keep_off_obstacles(
-            &me,
-            velocity,
-            params.time_step,
-            obstacles,
-            &scratch.obstacle_neighbors,
-        )
-    }
+    velocity
 }
 
 /// Throng mode: appends a hard line for every neighbour that the agent touches or could touch
@@ -331,7 +311,7 @@ fn breaks_contact(
         if dist > 0.0 && closing <= allowed * dist {
             continue;
         }
-        let normal = -crate::orca::separating_direction(towards, me.order, other.order);
+        let normal = -separating_direction(towards, me.order, other.order);
         let line = Line {
             point: normal * allowed,
             direction: Vec2::new(-normal.y, normal.x),
@@ -368,7 +348,7 @@ fn for_each_contact(
         let gap = dist_sq.sqrt() - contact;
         let towards = other.position - me.position;
         // Unit vector towards the other (coincident agents: opposite to the way they part).
-        let normal = -crate::orca::separating_direction(towards, me.order, other.order);
+        let normal = -separating_direction(towards, me.order, other.order);
         let line = Line {
             point: normal * (gap.max(0.0) / (2.0 * time_step)),
             direction: Vec2::new(-normal.y, normal.x),
@@ -441,17 +421,15 @@ fn share_of(layer: u32, mine: f32, theirs: &EntryExtra, params: &StepParams) -> 
     }
 }
 
-/// Throng mode: corrects a velocity that would end the step nearer to an obstacle edge than
-/// the agent's radius (or, if it already is nearer, nearer than now). ORCA's obstacle
-/// half-planes hold to first order only: an agent rounding a corner tangentially can cut
-/// into it by millimetres, and RVO2 never pushes it back out.
+/// Corrects a velocity that would end the step nearer to an obstacle edge than
+/// the agent's radius (or, if it already is nearer, nearer than now).
 ///
 /// Each nearby edge (the agent is on its outer side) pushes the end point back out: along
 /// the edge's outward normal by the signed distance where the end point lies beside the
 /// edge (so an end point that crossed it comes back), or away from the vertex beyond the
 /// edge's ends. Two passes let corners settle. A correction that would end inside an
 /// obstacle the agent is not in is dropped, so the result is never worse than ORCA's.
-fn keep_off_obstacles(
+fn corrected_off_obstacles(
     me: &AgentState,
     velocity: Vec2,
     time_step: f32,
@@ -495,52 +473,91 @@ fn keep_off_obstacles(
     }
 }
 
-/// Stage 2: the new velocity of every agent, in grid-entry order, into `out`; in
-/// parallel above [`StepParams::serial_below`] agents.
+/// Stage 2, per agent (Throng mode): `velocity` (m/s, from [`solve_agent`]) corrected so
+/// that the agent at grid entry `e` does not end the step nearer to an obstacle edge than
+/// its radius (or, if it already is nearer, nearer than now); reads the obstacle neighbours
+/// in `scratch`. Returns `velocity` unchanged in
+/// RVO2-compatible mode or without obstacles near.
 ///
-/// `clearance` receives, per entry, a squared distance within which the query saw no other
-/// agent (the nearest neighbour's, or the whole range when it found none), or 0 when that
-/// says nothing (layers in use, or no neighbours asked for). The separation stage skips
-/// agents this far from everyone.
-pub fn compute_velocities(
-    agents: &AgentColumns,
+/// ORCA's obstacle half-planes hold to first order only: an agent rounding a corner
+/// tangentially can cut into it by millimetres, and RVO2 never pushes it back out.
+#[inline(always)]
+pub fn keep_off_obstacles(
     obstacles: &ObstacleSet,
     grid: &Grid,
     params: &StepParams,
-    out: &mut Vec<Vec2>,
+    e: usize,
+    velocity: Vec2,
+    scratch: &Scratch,
+) -> Vec2 {
+    if params.rvo2_compatible || scratch.obstacle_neighbors.is_empty() {
+        return velocity;
+    }
+    let mine = &grid.entries()[e];
+    let me = AgentState {
+        position: mine.position,
+        velocity: mine.velocity,
+        radius: mine.radius,
+        order: mine.order,
+    };
+    corrected_off_obstacles(
+        &me,
+        velocity,
+        params.time_step,
+        obstacles,
+        &scratch.obstacle_neighbors,
+    )
+}
+
+/// Stage 2, per agent: a squared distance (m²) within which the neighbour query of the
+/// agent at grid entry `e` saw no other agent: its nearest neighbour's, or the whole range
+/// when it found none; 0 when that says nothing (layers in use, or no neighbours asked
+/// for). The separation stage skips agents this far from everyone.
+#[inline(always)]
+pub fn clearance(agents: &AgentColumns, grid: &Grid, e: usize, scratch: &Scratch) -> f32 {
+    let i = grid.agent_of_entry()[e] as usize;
+    let p = &agents.params[i];
+    if !grid.uses_layers() && p.max_neighbors > 0 {
+        scratch.agent_neighbors.first().map_or_else(
+            || p.neighbor_dist * p.neighbor_dist,
+            |nearest| nearest.dist_sq(),
+        )
+    } else {
+        0.0
+    }
+}
+
+/// Runs `agent(e, scratch)` for every grid entry `e`, in parallel above
+/// [`StepParams::serial_below`] agents, each thread with its own [`Scratch`]; the new
+/// velocity it returns goes to `velocity[e]` and the clearance to `clearance[e]`. The
+/// buffers only change length: every element is written.
+fn for_each_agent(
+    agents: &AgentColumns,
+    params: &StepParams,
+    velocity: &mut Vec<Vec2>,
     clearance: &mut Vec<f32>,
+    agent: impl Fn(usize, &mut Scratch) -> (Vec2, f32) + Sync,
 ) {
     let n = agents.len();
-    // Every element is written below: only the lengths change (no clearing pass).
-    out.resize(n, Vec2::ZERO);
+    velocity.resize(n, Vec2::ZERO);
     clearance.resize(n, 0.0);
-    let layers = grid.uses_layers();
     let chunk = |c: usize, (slice, clear): (&mut [Vec2], &mut [f32])| {
         SCRATCH.with(|s| {
             let scratch = &mut s.borrow_mut();
             for (k, (v, clear)) in slice.iter_mut().zip(clear).enumerate() {
-                let e = c * CHUNK + k;
-                find_neighbors(agents, obstacles, grid, e, scratch);
-                let i = grid.agent_of_entry()[e] as usize;
-                *clear = if !layers && agents.params[i].max_neighbors > 0 {
-                    scratch.agent_neighbors.first().map_or_else(
-                        || agents.params[i].neighbor_dist * agents.params[i].neighbor_dist,
-                        |nearest| nearest.dist_sq(),
-                    )
-                } else {
-                    0.0
-                };
-                *v = solve_agent(agents, obstacles, grid, params, e, scratch);
+                (*v, *clear) = agent(c * CHUNK + k, scratch);
             }
         })
     };
     if n < params.serial_below {
-        out.chunks_mut(CHUNK)
+        velocity
+            .chunks_mut(CHUNK)
             .zip(clearance.chunks_mut(CHUNK))
             .enumerate()
             .for_each(|(c, s)| chunk(c, s));
     } else {
-        out.par_chunks_mut(CHUNK)
+        velocity
+            .par_chunks_mut(CHUNK)
             .zip(clearance.par_chunks_mut(CHUNK))
             .enumerate()
             .for_each(|(c, s)| chunk(c, s));
@@ -585,29 +602,69 @@ pub fn integrate(
     grid.advance(new_velocity, time_step, serial);
 }
 
-/// One whole step: the stages in order. In Throng mode, overlap separation follows the
-/// integration.
+/// Working memory of a step kept between steps, so that the step allocates nothing once it
+/// has grown: what one stage hands the next, and the separation stage's own.
+#[derive(Clone, Debug, Default)]
+pub struct StepBuffers {
+    /// The new velocity of every agent, m/s, in grid-entry order (stage 2 to stage 3).
+    new_velocity: Vec<Vec2>,
+    /// Per grid entry, a squared distance (m²) within which stage 2's query saw nobody
+    /// (see [`clearance`]; stage 2 to stage 4).
+    clearance: Vec<f32>,
+    /// The overlap separation's working memory.
+    separation: SeparationScratch,
+}
+
+/// One whole step, the stages in order.
 pub fn step(
     agents: &mut AgentColumns,
     obstacles: &ObstacleSet,
     grid: &mut Grid,
     params: &StepParams,
-    new_velocity: &mut Vec<Vec2>,
-    separation: &mut SeparationScratch,
+    buffers: &mut StepBuffers,
 ) {
+    // 0. Summary: reads the agents' parameters; writes what the stages need of all of them
+    //    at once (only after a change).
     agents.refresh_summary();
+    // 1. Index: reads positions, velocities and parameters; writes the grid (entries in
+    //    cell order).
     rebuild_index(agents, grid);
-    compute_velocities(
+    // 2. Per agent, in parallel, in grid-entry order; reads the grid, the obstacles and the
+    //    preferred velocities; writes `new_velocity` and `clearance`.
+    let new_velocity = &mut buffers.new_velocity;
+    for_each_agent(
         agents,
-        obstacles,
-        grid,
         params,
         new_velocity,
-        &mut separation.clearance,
+        &mut buffers.clearance,
+        |e, scratch| {
+            // 2a. Neighbours: reads the grid and the obstacles; writes the agent and obstacle
+            //     neighbour lists in `scratch`.
+            find_neighbors(agents, obstacles, grid, e, scratch);
+            // 2b. Clearance: reads the agent neighbour list; writes how far nobody is.
+            let clear = clearance(agents, grid, e, scratch);
+            // 2c. Velocity: reads the neighbour lists, the entries and the preferred velocity;
+            //     writes the ORCA velocity (half-planes, contact lines, linear program).
+            let velocity = solve_agent(agents, obstacles, grid, params, e, scratch);
+            // 2d. Keep off obstacles (Throng mode): reads that velocity and the obstacle
+            //     neighbours; writes the corrected velocity.
+            let velocity = keep_off_obstacles(obstacles, grid, params, e, velocity, scratch);
+            (velocity, clear)
+        },
     );
-    separation.clearance_fresh = true;
+    // 3. Integration: reads `new_velocity`; writes velocities and positions (the columns
+    //    and the grid's entries).
     integrate(agents, grid, new_velocity, params);
+    // 4. Separation (Throng mode): reads positions, the grid and `clearance`; writes
+    //    positions (the columns and the grid's entries).
     if !params.rvo2_compatible {
-        separate_overlaps(agents, obstacles, grid, params, separation);
+        separate_overlaps(
+            agents,
+            obstacles,
+            grid,
+            params,
+            &buffers.clearance,
+            &mut buffers.separation,
+        );
     }
 }

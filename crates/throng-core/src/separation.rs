@@ -27,9 +27,8 @@ use crate::agents::AgentColumns;
 use crate::grid::Grid;
 use crate::math::{abs_sq, scale};
 use crate::obstacles::ObstacleSet;
-use crate::orca::separating_direction;
+use crate::pairs::{responsibility, separating_direction};
 use crate::params::StepParams;
-use crate::pipeline::responsibility;
 use glam::Vec2;
 use rayon::prelude::*;
 
@@ -88,20 +87,20 @@ pub struct SeparationScratch {
     slot: Vec<u32>,
     /// Where each colour's movers start in `movers` (and the end).
     colour_start: [usize; 5],
-    /// Per entry, the squared distance within which the velocity stage's query saw nobody
-    /// (see [`crate::pipeline::compute_velocities`]).
-    pub(crate) clearance: Vec<f32>,
-    /// Whether `clearance` was computed for this step.
-    pub(crate) clearance_fresh: bool,
 }
 
 /// Separates overlapping agents in up to `params.separation_passes` sweeps. Returns whether
 /// any agent moved.
+///
+/// `clearance` holds, per grid entry, a squared distance (m²) within which nobody was
+/// before this step's integration (0: unknown), so that agents that far from everyone are
+/// not searched; any other length than the number of agents means none is known.
 pub fn separate_overlaps(
     agents: &mut AgentColumns,
     obstacles: &ObstacleSet,
     grid: &mut Grid,
     params: &StepParams,
+    clearance: &[f32],
     scratch: &mut SeparationScratch,
 ) -> bool {
     let n = agents.len();
@@ -111,7 +110,7 @@ pub fn separate_overlaps(
     let serial = n < params.serial_below;
     let summary = agents.summary();
     let widest = summary.widest_radius;
-    detect(grid, widest, serial, scratch);
+    detect(grid, widest, clearance, serial, scratch);
     if !scratch.overlapping.iter().any(|&o| o) {
         return false;
     }
@@ -189,16 +188,17 @@ pub fn separate_overlaps(
 }
 
 /// Detection, in parallel: which agents overlap anyone? Into `scratch.overlapping`.
-fn detect(grid: &Grid, widest: f32, serial: bool, scratch: &mut SeparationScratch) {
+fn detect(
+    grid: &Grid,
+    widest: f32,
+    clearance: &[f32],
+    serial: bool,
+    scratch: &mut SeparationScratch,
+) {
     let n = grid.entries().len();
     // Every flag is written below: only the length changes.
     scratch.overlapping.resize(n, false);
-    // Only this step's clearance counts (it is consumed here).
-    let clearance: &[f32] = if scratch.clearance_fresh && scratch.clearance.len() == n {
-        &scratch.clearance
-    } else {
-        &[]
-    };
+    let clearance: &[f32] = if clearance.len() == n { clearance } else { &[] };
     let moved = grid.moved();
     let detect = |c: usize, out: &mut [bool]| {
         for (k, flag) in out.iter_mut().enumerate() {
@@ -225,7 +225,6 @@ fn detect(grid: &Grid, widest: f32, serial: bool, scratch: &mut SeparationScratc
             .enumerate()
             .for_each(|(c, s)| detect(c, s));
     }
-    scratch.clearance_fresh = false;
 }
 
 /// Marks the agents that overlap nobody but lie within `margin` (m) of contact with one

@@ -6,7 +6,7 @@ use crate::grid::Grid;
 use crate::handle::{AgentHandle, HandleMap, NoSuchAgent};
 use crate::obstacles::{ObstacleError, ObstacleKind, ObstacleSet};
 use crate::params::{limits, AgentParams, ParamError, StepParams};
-use crate::pipeline::{self, Scratch, SeparationScratch};
+use crate::pipeline::{self, Scratch, StepBuffers};
 use glam::Vec2;
 use std::fmt;
 
@@ -91,8 +91,7 @@ pub struct World {
     handles: HandleMap,
     obstacles: ObstacleSet,
     grid: Grid,
-    new_velocity: Vec<Vec2>,
-    separation: SeparationScratch,
+    buffers: StepBuffers,
     next_seq: u32,
     steps: u64,
 }
@@ -114,8 +113,7 @@ impl World {
             handles: HandleMap::default(),
             obstacles: ObstacleSet::new(),
             grid: Grid::new(),
-            new_velocity: Vec::new(),
-            separation: SeparationScratch::default(),
+            buffers: StepBuffers::default(),
             next_seq: 0,
             steps: 0,
         })
@@ -391,8 +389,7 @@ impl World {
             &self.obstacles,
             &mut self.grid,
             &self.params,
-            &mut self.new_velocity,
-            &mut self.separation,
+            &mut self.buffers,
         );
         self.steps += 1;
     }
