@@ -11,9 +11,7 @@ use rayon::prelude::*;
 use std::borrow::Cow;
 use std::hint::black_box;
 use std::time::Duration;
-use throng::core::grid::Grid;
-use throng::core::pipeline::{find_neighbors, rebuild_index, solve_agent, Scratch};
-use throng::core::StepParams;
+use throng::core::{find_neighbors, rebuild_index, solve_agent, Grid, Scratch, StepParams};
 use throng_sim::bench_scenes::{self, PARAMS, RING_WARMUP, TIME_STEP};
 
 const N: usize = 100_000;

@@ -7,8 +7,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use std::time::Duration;
-use throng::core::grid::Grid;
-use throng::core::pipeline::{find_neighbors, rebuild_index, solve_agent, Scratch};
+use throng::core::{find_neighbors, rebuild_index, solve_agent, Grid, Scratch};
 use throng_sim::bench_scenes::{self, RING_WARMUP};
 
 fn bench_stages(c: &mut Criterion) {

@@ -4,7 +4,7 @@
 //! `cargo run --release --example circle`
 
 use std::time::Instant;
-use throng::core::math::{abs_sq, normalize};
+use throng::core::{abs_sq, normalize};
 use throng::{glam::Vec2, AgentParams, StepParams, World};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

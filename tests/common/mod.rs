@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use throng::core::math::{abs_sq, scale};
+use throng::core::{abs_sq, scale};
 use throng::core::{glam::Vec2, AgentHandle, AgentParams, ObstacleKind, StepParams, World};
 
 /// One recorded agent state: position and velocity.
@@ -62,7 +62,7 @@ pub fn fact(r: &Reference, key: &str) -> Option<f64> {
 pub fn rvo2_pref_velocity(position: Vec2, goal: Vec2) -> Vec2 {
     let g = goal - position;
     if abs_sq(g) > 1.0 {
-        throng::core::math::normalize(g)
+        throng::core::normalize(g)
     } else {
         g
     }

@@ -29,34 +29,49 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
-//! Layout: [`params`] (units and defaults), [`handle`] (generational handles), [`agents`]
-//! (the columns), [`obstacles`] (validation, preprocessing, index), [`grid`] (neighbour
-//! index, its k-nearest query, fast and plain, and radius queries), [`orca`]
-//! (half-planes), [`lp`] (linear programs), [`pipeline`] (the step's stages),
-//! [`separation`] (Throng mode's overlap separation) and [`world`] (everything owned
-//! together).
+//! Everything a user needs is at the crate root: [`World`] and its parameters
+//! ([`StepParams`], [`AgentParams`], [`limits`]), handles, obstacles, the columns
+//! ([`AgentColumns`]), side tables keyed by handle ([`AgentMap`]), a disc index for work
+//! outside the step ([`DiscIndex`]), and the few vector helpers the other crates share. The
+//! stages of the step ([`rebuild_index`], [`find_neighbors`], [`solve_agent`],
+//! [`keep_off_obstacles`], on a [`Grid`]) are public too, for benchmarks and tools that run
+//! one stage on its own.
+//!
+//! Inside, one module per concept: `params` (units and defaults), `handle` (generational
+//! handles), `agents` (the columns), `obstacles` (validation, preprocessing, index), `grid`
+//! (neighbour index: cells, the fast k-nearest query and its plain reference, radius
+//! queries), `orca` (half-planes), `lp` (linear programs), `pairs` (what two agents share),
+//! `pipeline` (the step's stages), `separation` (Throng mode's overlap separation) and
+//! `world` (everything owned together).
 
 #![warn(missing_docs)]
 
 mod agent_map;
-pub mod agents;
+mod agents;
 mod disc_index;
-pub mod grid;
-pub mod handle;
-pub mod lp;
-pub mod math;
-pub mod obstacles;
-pub mod orca;
+mod grid;
+mod handle;
+mod lp;
+mod math;
+mod obstacles;
+mod orca;
 mod pairs;
-pub mod params;
-pub mod pipeline;
-pub mod separation;
-pub mod world;
+mod params;
+mod pipeline;
+mod separation;
+mod world;
 
 pub use agent_map::AgentMap;
+pub use agents::AgentColumns;
 pub use disc_index::DiscIndex;
 pub use glam;
+pub use grid::{AgentNeighbor, Grid, GridEntry, QueryScratch};
 pub use handle::{AgentHandle, NoSuchAgent};
-pub use obstacles::{ObstacleError, ObstacleKind, ObstacleSet, ObstacleVertex, RayHit, Winding};
-pub use params::{AgentParams, ParamError, StepParams};
+pub use math::{abs_sq, det, dot, normalize, scale};
+pub use obstacles::{
+    segment_distance_sq, validate_polygon, ObstacleError, ObstacleKind, ObstacleSet,
+    ObstacleVertex, RayHit, Winding,
+};
+pub use params::{limits, AgentParams, ParamError, StepParams};
+pub use pipeline::{find_neighbors, keep_off_obstacles, rebuild_index, solve_agent, Scratch};
 pub use world::{AgentError, World};

@@ -21,6 +21,12 @@ use parry2d::query::Ray;
 use std::fmt;
 
 /// Which side of a polygon agents keep to.
+///
+/// A solid obstacle (a pillar, a block) lists its vertices counter-clockwise; an enclosing
+/// boundary (the walls of a room, agents inside) lists them clockwise, as in RVO2. Agents
+/// are repelled from the right-hand side of every edge, so the wrong winding would turn an
+/// obstacle inside out: a polygon whose winding disagrees with its kind is refused
+/// ([`ObstacleError`]). A two-vertex obstacle is a thin wall, repulsive on both sides.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]

@@ -20,8 +20,8 @@ use glam::Vec2;
 use rayon::prelude::*;
 use std::cell::RefCell;
 
-/// Per-thread working memory of stage 2 (the per-agent velocity), kept between steps so that the step
-/// allocates nothing once the buffers have grown.
+/// Per-thread working memory of stage 2 (the per-agent velocity), kept between steps so
+/// that the step allocates nothing once the buffers have grown.
 #[derive(Default)]
 pub struct Scratch {
     /// Agent neighbours of the current agent.
@@ -29,13 +29,13 @@ pub struct Scratch {
     /// Obstacle neighbours of the current agent: (distance², vertex index).
     pub obstacle_neighbors: Vec<(f32, u32)>,
     /// ORCA lines of the current agent.
-    pub lines: Vec<Line>,
+    pub(crate) lines: Vec<Line>,
     /// Projected lines of the fallback linear program.
-    pub projected: Vec<Line>,
+    pub(crate) projected: Vec<Line>,
     /// Contact lines of the current agent (Throng mode).
-    pub contacts: Vec<Line>,
+    pub(crate) contacts: Vec<Line>,
     /// Working memory of the neighbour query.
-    pub query: QueryScratch,
+    pub(crate) query: QueryScratch,
 }
 
 thread_local! {

@@ -343,7 +343,7 @@ impl World {
         &mut self.agents.pref_velocity
     }
 
-    /// Adds a static obstacle; see [`crate::obstacles`] for winding rules.
+    /// Adds a static obstacle; see [`ObstacleKind`] for winding rules.
     pub fn add_obstacle(
         &mut self,
         vertices: &[Vec2],

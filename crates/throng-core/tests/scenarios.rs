@@ -1,7 +1,7 @@
 //! Small situations with a known right answer: pairs of agents and an agent near walls.
 
 use throng_core::glam::Vec2;
-use throng_core::math::{abs_sq, normalize};
+use throng_core::{abs_sq, normalize};
 use throng_core::{AgentHandle, AgentParams, ObstacleKind, StepParams, World};
 
 fn world(time_step: f32) -> World {

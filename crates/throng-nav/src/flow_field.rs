@@ -20,8 +20,8 @@ use crate::goal::Goal;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use throng_core::glam::Vec2;
-use throng_core::obstacles::{segment_distance_sq, ObstacleSet};
 use throng_core::ObstacleKind;
+use throng_core::{segment_distance_sq, ObstacleSet};
 
 /// How flow-field grids are laid out.
 #[derive(Clone, Copy, Debug, PartialEq)]

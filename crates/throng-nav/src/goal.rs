@@ -1,7 +1,7 @@
 //! Goals, what happens on arrival, and how an agent finds its way.
 
 use throng_core::glam::Vec2;
-use throng_core::math::{abs_sq, normalize, scale};
+use throng_core::{abs_sq, normalize, scale};
 
 /// Where an agent is going: a point (reached within the agent's goal radius) or a region
 /// (reached on entering it).

@@ -9,7 +9,7 @@ use crate::goal::Goal;
 use crate::roadmap::{Roadmap, RoadmapField};
 use std::collections::BTreeMap;
 use throng_core::glam::Vec2;
-use throng_core::obstacles::ObstacleSet;
+use throng_core::ObstacleSet;
 use throng_core::World;
 
 /// A goal as an ordered key (its variant and the bits of its coordinates).

@@ -45,7 +45,7 @@
 //!
 //! Layout: [`goal`] (goals, arrival, modes), [`navigator`] (plans and the update),
 //! [`config`] (settings), [`roadmap`], [`flow_field`] and [`stall`]. Line of sight is the
-//! core's [`ObstacleSet::segment_clear`](throng_core::obstacles::ObstacleSet::segment_clear),
+//! core's [`ObstacleSet::segment_clear`](throng_core::ObstacleSet::segment_clear),
 //! on the obstacles' own spatial index.
 
 #![warn(missing_docs)]

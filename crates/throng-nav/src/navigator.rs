@@ -19,7 +19,7 @@ use crate::goal::{direct_velocity, Goal, Navigation, OnArrival};
 use crate::guidance::{AgentQuery, Guidance, Heading, OverBudget, Steer};
 use crate::stall::StallTracker;
 use throng_core::glam::Vec2;
-use throng_core::math::normalize;
+use throng_core::normalize;
 use throng_core::{AgentHandle, AgentMap, World};
 
 /// Where one agent is going and how.

@@ -20,8 +20,8 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use throng_core::glam::Vec2;
-use throng_core::math::{det, dot, normalize};
-use throng_core::obstacles::ObstacleSet;
+use throng_core::ObstacleSet;
+use throng_core::{det, dot, normalize};
 
 /// How a roadmap is built.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -4,8 +4,8 @@
 //! --bench guidance`.)
 
 use throng_core::glam::Vec2;
-use throng_core::obstacles::ObstacleSet;
 use throng_core::ObstacleKind;
+use throng_core::ObstacleSet;
 use throng_nav::{FlowField, FlowGrid, Goal, Roadmap};
 
 fn pillars(n: usize) -> ObstacleSet {

@@ -89,7 +89,7 @@
 //! ## Ranges
 //!
 //! Every number has a physical range ([`limits`]; the agent and step parameters take the
-//! world's own, `throng_core::params::limits`), and a value outside it is refused with
+//! world's own, `throng_core::limits`), and a value outside it is refused with
 //! the value as the file writes it (`1e39`, not `inf`; `1e-46`, not `0`):
 //!
 //! | field | range |

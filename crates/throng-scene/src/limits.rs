@@ -2,7 +2,7 @@
 //! rest with the value as the file writes it.
 //!
 //! The agent and step parameters take the ranges the world itself enforces
-//! ([`throng_core::params::limits`]): radius 1 mm to 1 km, speeds up to 1 km/s, horizons
+//! ([`throng_core::limits`]): radius 1 mm to 1 km, speeds up to 1 km/s, horizons
 //! 1 ms to 10 000 s, the time step 0.1 ms to 10 s, and every coordinate within
 //! ±[`WORLD_EXTENT`] m, where an `f32` still resolves a metre (its spacing between 2²³ and
 //! 2²⁴ is exactly 1). Within them ORCA's products, squares and reciprocals stay finite. The
@@ -12,7 +12,7 @@
 
 use std::ops::RangeInclusive;
 use throng_core::glam::Vec2;
-use throng_core::params::limits as core;
+use throng_core::limits as core;
 
 /// Every coordinate (positions, goals, obstacle vertices, region corners, circle centres,
 /// grid origins, goal offsets) lies within ±`WORLD_EXTENT` m.

@@ -5,7 +5,7 @@
 use crate::scene::ObstacleSpec;
 use std::collections::HashMap;
 use throng_core::glam::Vec2;
-use throng_core::obstacles::segment_distance_sq;
+use throng_core::segment_distance_sq;
 use throng_core::ObstacleKind;
 
 /// Discs closer than this fraction of their radii sum (or of the radius, for an edge) are

@@ -4,7 +4,7 @@
 use crate::scene::ObstacleSpec;
 use crate::spatial::{Contact, DiscHash, ObstacleIndex};
 use throng_core::glam::Vec2;
-use throng_core::obstacles::validate_polygon;
+use throng_core::validate_polygon;
 use throng_core::{ObstacleError, ObstacleKind};
 
 /// Most agents a scene may hold at the start (and most a spawner may add): beyond this a

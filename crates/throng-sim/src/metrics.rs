@@ -24,7 +24,7 @@
 //! pairs, and edges through the obstacles' own spatial index ([`disc_inside`]).
 
 use glam::Vec2;
-use throng_core::obstacles::ObstacleSet;
+use throng_core::ObstacleSet;
 
 /// How far (m) a disc may reach into an obstacle before the agent counts as inside it.
 pub const INSIDE_TOLERANCE: f32 = 1e-3;

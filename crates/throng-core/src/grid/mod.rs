@@ -270,7 +270,7 @@ impl Grid {
     }
 
     /// Priority and layers of each entry.
-    pub fn extra(&self) -> &[EntryExtra] {
+    pub(crate) fn extra(&self) -> &[EntryExtra] {
         &self.extra
     }
 
