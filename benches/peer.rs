@@ -26,8 +26,8 @@ fn bench_peer(c: &mut Criterion) {
     s.world
         .set_step_params(StepParams::rvo2(TIME_STEP))
         .unwrap();
-    s.advance(RING_WARMUP);
-    s.set_pref_velocities();
+    s.advance(RING_WARMUP).expect("warm-up");
+    s.set_pref_velocities().expect("preferred velocities");
 
     let agents = s.world.columns();
     let obstacles = s.world.obstacles();

@@ -18,7 +18,7 @@ fn bench_stages(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3));
     for n in [10_000usize, 100_000] {
         let mut s = bench_scenes::dense(n, 1).expect("scene");
-        s.advance(RING_WARMUP);
+        s.advance(RING_WARMUP).expect("warm-up");
         let agents = s.world.columns();
         let obstacles = s.world.obstacles();
         let params = *s.world.step_params();

@@ -22,7 +22,7 @@ fn pool(threads: usize) -> rayon::ThreadPool {
 /// The world of a scene after the warm-up, preferred velocities set for the next step.
 fn snapshot(name: &str, n: usize, rvo2: bool) -> World {
     let mut s = scene(name, n, rvo2);
-    s.set_pref_velocities();
+    s.set_pref_velocities().expect("preferred velocities");
     s.world
 }
 
@@ -37,7 +37,7 @@ fn scene(name: &str, n: usize, rvo2: bool) -> BenchScene {
             .set_step_params(StepParams::rvo2(bench_scenes::TIME_STEP))
             .unwrap();
     }
-    s.advance(RING_WARMUP);
+    s.advance(RING_WARMUP).expect("warm-up");
     s
 }
 

@@ -37,8 +37,8 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             s.world
                 .set_step_params(StepParams::rvo2(bench_scenes::TIME_STEP))?;
         }
-        s.advance(bench_scenes::RING_WARMUP);
-        s.set_pref_velocities();
+        s.advance(bench_scenes::RING_WARMUP)?;
+        s.set_pref_velocities()?;
         let mut world = s.world.clone();
         measured(&mut world, steps);
         let hash = world.positions().iter().fold(0u64, |h, p| {

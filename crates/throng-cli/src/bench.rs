@@ -141,11 +141,12 @@ impl Subject {
         }
     }
 
-    /// Sets preferred velocities, untimed; then times one step.
-    fn step(&mut self) -> f64 {
+    /// Sets preferred velocities, untimed; then times one step (s).
+    fn step(&mut self) -> Result<f64, CliError> {
         let world = match self {
             Subject::Standard(s) => {
-                s.set_pref_velocities();
+                s.set_pref_velocities()
+                    .map_err(|e| CliError::Run(e.to_string()))?;
                 &mut s.world
             }
             Subject::File(f) => {
@@ -156,7 +157,7 @@ impl Subject {
         };
         let t = Instant::now();
         world.step();
-        t.elapsed().as_secs_f64()
+        Ok(t.elapsed().as_secs_f64())
     }
 }
 
@@ -198,14 +199,14 @@ pub fn measure(args: &BenchArgs) -> Result<BenchReport, CliError> {
             }
         };
         for _ in 0..args.warmup {
-            subject.step();
+            subject.step()?;
         }
         let agents = subject.world().len();
         let mut seconds = Vec::with_capacity(args.steps as usize);
         let mut agent_steps = 0u64;
         for _ in 0..args.steps {
             agent_steps += subject.world().len() as u64;
-            seconds.push(subject.step());
+            seconds.push(subject.step()?);
         }
         let after = peak_rss_kib();
         let total: f64 = seconds.iter().sum();

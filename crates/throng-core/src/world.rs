@@ -23,6 +23,26 @@ pub enum AgentError {
         /// What was given: `"position"`, `"velocity"` or `"pref_velocity"`.
         what: &'static str,
     },
+    /// A value given for many agents at once is NaN, infinite, or outside the world's range
+    /// for one of them (the first, in the order of [`World::handles`]).
+    NonFiniteAt {
+        /// What was given: `"pref_velocity"`.
+        what: &'static str,
+        /// The agent's position in the order of [`World::handles`].
+        index: usize,
+        /// The agent.
+        handle: AgentHandle,
+    },
+    /// Values for agents `first..first + len` (in the order of [`World::handles`]) were given,
+    /// but the world has fewer.
+    BeyondLast {
+        /// The first agent's position.
+        first: usize,
+        /// How many values were given.
+        len: usize,
+        /// How many agents the world has.
+        agents: usize,
+    },
 }
 
 impl fmt::Display for AgentError {
@@ -31,18 +51,41 @@ impl fmt::Display for AgentError {
             AgentError::NoSuchAgent(e) => e.fmt(f),
             AgentError::Param(e) => e.fmt(f),
             AgentError::NonFinite { what } => {
-                let bound = if *what == "position" {
-                    format!("{} m", limits::COORDINATE)
-                } else {
-                    format!("{} m/s", limits::VELOCITY)
-                };
-                write!(f, "{what} must be finite and within ±{bound} per component")
+                write!(
+                    f,
+                    "{what} must be finite and within ±{} per component",
+                    bound(what)
+                )
             }
+            AgentError::NonFiniteAt {
+                what,
+                index,
+                handle,
+            } => write!(
+                f,
+                "{what} of agent {handle} (position {index}) must be finite and within ±{} per \
+                 component",
+                bound(what)
+            ),
+            AgentError::BeyondLast { first, len, agents } => write!(
+                f,
+                "values for agents {first}..{} given, but the world has {agents}",
+                first.saturating_add(*len)
+            ),
         }
     }
 }
 
 impl std::error::Error for AgentError {}
+
+/// The range a value named `what` must lie in, with its unit.
+fn bound(what: &str) -> String {
+    if what == "position" {
+        format!("{} m", limits::COORDINATE)
+    } else {
+        format!("{} m/s", limits::VELOCITY)
+    }
+}
 
 impl From<NoSuchAgent> for AgentError {
     fn from(e: NoSuchAgent) -> Self {
@@ -337,10 +380,61 @@ impl World {
         &self.agents.radius
     }
 
-    /// Preferred velocities of all agents, m/s, in the order of [`World::handles`], for
-    /// setting many at once (a navigation layer).
-    pub fn pref_velocities_mut(&mut self) -> &mut [Vec2] {
-        &mut self.agents.pref_velocity
+    /// Preferred velocities of all agents, m/s, in the order of [`World::handles`].
+    pub fn pref_velocities(&self) -> &[Vec2] {
+        &self.agents.pref_velocity
+    }
+
+    /// Sets the preferred velocities (m/s) of the agents at positions
+    /// `first..first + velocities.len()` in the order of [`World::handles`]: many at once,
+    /// for a navigation layer. Each is checked as by [`World::set_pref_velocity`]; all or
+    /// nothing.
+    ///
+    /// ```
+    /// use throng_core::{glam::Vec2, World};
+    ///
+    /// let mut world = World::default();
+    /// for x in [0.0, 5.0, 10.0] {
+    ///     world.add_agent(Vec2::new(x, 0.0))?;
+    /// }
+    /// world.set_pref_velocities(1, &[Vec2::X, Vec2::Y])?;
+    /// assert_eq!(world.pref_velocities(), &[Vec2::ZERO, Vec2::X, Vec2::Y]);
+    /// assert!(world.set_pref_velocities(0, &[Vec2::new(f32::NAN, 0.0)]).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`AgentError::BeyondLast`] if the range reaches past the last agent;
+    /// [`AgentError::NonFiniteAt`], naming the first agent whose value is NaN, infinite or
+    /// beyond ±[`limits::VELOCITY`] m/s in a component. Nothing is changed then.
+    pub fn set_pref_velocities(
+        &mut self,
+        first: usize,
+        velocities: &[Vec2],
+    ) -> Result<(), AgentError> {
+        let agents = self.agents.len();
+        let end = first
+            .checked_add(velocities.len())
+            .filter(|&end| end <= agents)
+            .ok_or(AgentError::BeyondLast {
+                first,
+                len: velocities.len(),
+                agents,
+            })?;
+        if let Some(k) = velocities
+            .iter()
+            .position(|v| velocity_ok(*v, "pref_velocity").is_err())
+        {
+            let index = first + k;
+            return Err(AgentError::NonFiniteAt {
+                what: "pref_velocity",
+                index,
+                handle: self.handles.handle_of(self.agents.slot[index]),
+            });
+        }
+        self.agents.pref_velocity[first..end].copy_from_slice(velocities);
+        Ok(())
     }
 
     /// Adds a static obstacle; see [`ObstacleKind`] for winding rules.

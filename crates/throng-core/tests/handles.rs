@@ -105,3 +105,39 @@ fn neighbours_after_removals_equal_those_of_a_fresh_world() {
     }
     assert_eq!(compared, 89);
 }
+
+#[test]
+fn many_preferred_velocities_at_once_are_checked_and_name_the_bad_agent() {
+    let mut world = World::default();
+    let hs = lattice(&mut world);
+    // A removal moves the last agent into the hole: positions follow `handles()`.
+    world.remove_agent(hs[3]).unwrap();
+    let order: Vec<AgentHandle> = world.handles().collect();
+    let mut prefs = vec![Vec2::new(0.5, -0.5); order.len()];
+    world.set_pref_velocities(0, &prefs).unwrap();
+    for h in &order {
+        assert_eq!(world.pref_velocity(*h).unwrap(), Vec2::new(0.5, -0.5));
+    }
+    // One bad value anywhere refuses the whole slice and names that agent.
+    for bad in [f32::NAN, f32::INFINITY, 2.0e4] {
+        prefs[41] = Vec2::new(0.0, bad);
+        let before = world.pref_velocities().to_vec();
+        match world.set_pref_velocities(10, &prefs[10..60]) {
+            Err(AgentError::NonFiniteAt { index, handle, .. }) => {
+                assert_eq!((index, handle), (41, order[41]));
+            }
+            other => panic!("{bad}: {other:?}"),
+        }
+        assert_eq!(world.pref_velocities(), &before[..]);
+    }
+    // A range past the last agent is refused, even an empty one.
+    let n = order.len();
+    assert!(matches!(
+        world.set_pref_velocities(n - 1, &[Vec2::X, Vec2::X]),
+        Err(AgentError::BeyondLast { first, len: 2, agents }) if first == n - 1 && agents == n
+    ));
+    assert!(world.set_pref_velocities(n + 1, &[]).is_err());
+    assert!(world.set_pref_velocities(usize::MAX, &[Vec2::X]).is_err());
+    world.step();
+    assert!(world.positions().iter().all(|p| p.is_finite()));
+}

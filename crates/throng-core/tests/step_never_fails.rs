@@ -91,7 +91,7 @@ fn run(world: &World, threads: usize, prefs: &[Vec2]) -> World {
         .unwrap();
     let mut w = world.clone();
     for _ in 0..50 {
-        w.pref_velocities_mut().copy_from_slice(prefs);
+        w.set_pref_velocities(0, prefs).unwrap();
         pool.install(|| w.step());
     }
     w

@@ -158,7 +158,9 @@ fn orca(n: usize, rvo2: bool) -> Outcome {
                 }
             })
             .collect();
-        world.pref_velocities_mut().copy_from_slice(&prefs);
+        world
+            .set_pref_velocities(0, &prefs)
+            .expect("finite preferred velocities");
         world.step();
         secs += t0.elapsed().as_secs_f64();
         let p: Vec<DVec2> = world.positions().iter().map(|p| p.as_dvec2()).collect();

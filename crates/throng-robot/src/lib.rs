@@ -28,7 +28,7 @@
 //! for step in 0..400 {
 //!     let to_goal = world.positions().iter().zip(&goals).map(|(p, g)| (*g - *p).clamp_length_max(1.3));
 //!     let prefs: Vec<Vec2> = to_goal.collect();
-//!     world.pref_velocities_mut().copy_from_slice(&prefs);
+//!     world.set_pref_velocities(0, &prefs)?;
 //!     world.step();
 //!     let key = ScanKey { seed: 7, robot: 0, step };
 //!     lidar.scan(&robot.pose(), Some(world.obstacles()), &CrowdView::from_world(&world), key, &mut scan);

@@ -17,7 +17,7 @@
 //!
 //! let mut scene = bench_scenes::dense(400, 1)?;
 //! for _ in 0..3 {
-//!     scene.set_pref_velocities();
+//!     scene.set_pref_velocities()?;
 //!     scene.world.step();
 //! }
 //! assert_eq!(scene.world.len(), 400);
@@ -106,7 +106,7 @@ impl BenchScene {
             goals[index] = -p;
         }
         let mut scene = BenchScene { world, goals };
-        scene.set_pref_velocities();
+        scene.set_pref_velocities()?;
         Ok(scene)
     }
 
@@ -123,7 +123,11 @@ impl BenchScene {
     /// Sets every agent's preferred velocity straight at its goal (call before each step;
     /// it is not part of what the benchmarks time). Works in chunks through a small stack
     /// buffer, so it allocates nothing and adds nothing to the measured peak memory.
-    pub fn set_pref_velocities(&mut self) {
+    ///
+    /// # Errors
+    ///
+    /// The world's refusal of a velocity (never, for positions within the world's range).
+    pub fn set_pref_velocities(&mut self) -> Result<(), AgentError> {
         const CHUNK: usize = 1024;
         let mut buf = [Vec2::ZERO; CHUNK];
         let n = self.world.len();
@@ -135,17 +139,23 @@ impl BenchScene {
             for k in start..end {
                 buf[k - start] = direct_velocity(positions[k], self.goals[k], PREF_SPEED);
             }
-            self.world.pref_velocities_mut()[start..end].copy_from_slice(&buf[..end - start]);
+            self.world.set_pref_velocities(start, &buf[..end - start])?;
             start = end;
         }
+        Ok(())
     }
 
     /// Steps the world `steps` times, setting preferred velocities before each step.
-    pub fn advance(&mut self, steps: u64) {
+    ///
+    /// # Errors
+    ///
+    /// As [`BenchScene::set_pref_velocities`].
+    pub fn advance(&mut self, steps: u64) -> Result<(), AgentError> {
         for _ in 0..steps {
-            self.set_pref_velocities();
+            self.set_pref_velocities()?;
             self.world.step();
         }
+        Ok(())
     }
 }
 
@@ -199,7 +209,7 @@ mod tests {
     #[test]
     fn agents_head_for_their_mirror_point() {
         let mut d = dense(9, 1).unwrap();
-        d.set_pref_velocities();
+        d.set_pref_velocities().unwrap();
         for (k, &p) in d.world.positions().iter().enumerate() {
             let v = d
                 .world

@@ -208,7 +208,9 @@ pub fn run_episode(
                 *goal_i = setting.new_goal(&mut goal_rng, p);
             }
             let pref = (*goal_i - p).clamp_length_max(ped.v_pref);
-            world.pref_velocities_mut()[i] = pref.as_vec2();
+            world
+                .set_pref_velocities(i, &[pref.as_vec2()])
+                .map_err(|e| CompareError::Core(e.to_string()))?;
         }
         if let Some(h) = robot_agent {
             let v = robot.velocity().as_vec2();
