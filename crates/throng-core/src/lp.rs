@@ -258,6 +258,11 @@ fn program3<const ROBUST: bool>(
 ///
 /// Falls back to [`linear_program3`] when the lines admit no common velocity. With
 /// [`Arithmetic::Robust`] the result never lies outside the `max_speed` circle.
+///
+/// Always inlined: left to the compiler, whether it lands in the per-agent solve depends on
+/// how the crate's modules fall into code-generation units, and out of line the step runs
+/// 1 % more instructions (callgrind, `examples/callgrind_step.rs`).
+#[inline(always)]
 pub fn solve_velocity(
     lines: &[Line],
     num_obst_lines: usize,
