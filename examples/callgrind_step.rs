@@ -1,4 +1,4 @@
-//! Steps one benchmark scene (see `throng_cli::bench_scenes`) a few times on one thread,
+//! Steps one benchmark scene (see `throng_sim::bench_scenes`) a few times on one thread,
 //! inside a function of its own, so that callgrind can count the instructions of the steps
 //! alone: an A/B figure that other work on a shared machine does not disturb.
 //!
@@ -12,7 +12,7 @@
 //! hash of the final positions, so that two builds can also be checked for equal results.
 
 use throng::core::{StepParams, World};
-use throng_cli::bench_scenes;
+use throng_sim::bench_scenes;
 
 /// The steps callgrind measures.
 #[inline(never)]
