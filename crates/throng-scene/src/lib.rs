@@ -125,6 +125,7 @@ mod groups;
 pub mod limits;
 mod locate;
 mod parse;
+mod read;
 mod resolve;
 pub mod rng;
 mod scene;
@@ -135,6 +136,7 @@ mod validate;
 mod world;
 
 pub use error::SceneError;
+pub use read::MAX_FILE_BYTES;
 pub use scene::{
     AgentSpec, Avoidance, GroupSummary, ObstacleSpec, Release, Scene, Simulation, SpawnerSpec, Stop,
 };
@@ -172,8 +174,9 @@ impl Format {
 ///
 /// # Errors
 ///
-/// The file cannot be read, is not UTF-8, has an unknown extension, or its scene is not
-/// valid: the error names the file and, where it can, the line, the column and the field.
+/// The path is not a regular file or is over [`MAX_FILE_BYTES`], the file cannot be read,
+/// is not UTF-8, has an unknown extension, or its scene is not valid: the error names the
+/// file and, where it can, the line, the column and the field.
 pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
     let path = path.as_ref();
     let format = Format::from_path(path).ok_or_else(|| {
@@ -186,8 +189,7 @@ pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
             format!("cannot tell the scene format from {ext}: use .toml, .json or .xml"),
         )
     })?;
-    let bytes = std::fs::read(path)
-        .map_err(|e| SceneError::new(path, format!("cannot read the scene file: {e}")))?;
+    let bytes = read::scene_bytes(path)?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let offset = e.utf8_error().valid_up_to();
         let text = String::from_utf8_lossy(&e.as_bytes()[..offset]).into_owned();

@@ -1,0 +1,69 @@
+//! What `load` refuses to read: anything but a regular file (a device behind a symbolic
+//! link, a FIFO, a directory), and files over the size limit. Each is refused at once,
+//! naming the file, without reading or waiting.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+use throng_scene::{load, MAX_FILE_BYTES};
+
+fn refused(path: &Path) -> String {
+    let started = Instant::now();
+    let e = load(path).expect_err("refused");
+    assert!(
+        started.elapsed() < Duration::from_secs(5),
+        "refusing took {:?}",
+        started.elapsed()
+    );
+    let message = e.to_string();
+    assert!(message.contains(&path.display().to_string()), "{message}");
+    message
+}
+
+#[cfg(unix)]
+#[test]
+fn a_symbolic_link_to_a_device_is_refused_before_it_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let link = dir.path().join("zero.toml");
+    std::os::unix::fs::symlink("/dev/zero", &link).unwrap();
+    let m = refused(&link);
+    assert!(m.contains("not a regular file (a character device)"), "{m}");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_fifo_is_refused_without_waiting_for_a_writer() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.toml");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let m = refused(&fifo);
+    assert!(m.contains("not a regular file (a FIFO)"), "{m}");
+}
+
+#[test]
+fn a_directory_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let sub = dir.path().join("scene.toml");
+    std::fs::create_dir(&sub).unwrap();
+    let m = refused(&sub);
+    assert!(m.contains("not a regular file (a directory)"), "{m}");
+}
+
+#[test]
+fn a_file_over_the_limit_is_refused_unread() {
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.toml");
+    // A sparse file: its length is over the limit, its disk use nothing.
+    let file = std::fs::File::create(&big).unwrap();
+    file.set_len(MAX_FILE_BYTES + 1).unwrap();
+    let m = refused(&big);
+    assert!(m.contains("over the 256 MiB a scene file may have"), "{m}");
+    // At the limit the file is read (and then refused for what it holds: zero bytes are
+    // not a scene).
+    file.set_len(1024).unwrap();
+    let m = load(&big).unwrap_err().to_string();
+    assert!(!m.contains("MiB"), "{m}");
+}
