@@ -33,7 +33,9 @@ fn a_link_to_dev_zero_and_a_fifo_are_refused_by_every_command() {
                 .timeout(Duration::from_secs(20))
                 .assert()
                 .code(2)
-                .stderr(predicate::str::contains(format!("not a regular file ({kind})")));
+                .stderr(predicate::str::contains(format!(
+                    "not a regular file ({kind})"
+                )));
         }
     }
     assert!(!dir.path().join("out").exists(), "nothing is written");

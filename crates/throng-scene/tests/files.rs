@@ -67,3 +67,29 @@ fn a_file_over_the_limit_is_refused_unread() {
     let m = load(&big).unwrap_err().to_string();
     assert!(!m.contains("MiB"), "{m}");
 }
+
+#[test]
+fn a_byte_order_mark_is_accepted_in_every_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenes = [
+        (
+            "bom.toml",
+            "[[agents]]\nposition = [0, 0]\ngoal = [1, 0]\n".to_owned(),
+        ),
+        (
+            "bom.json",
+            r#"{"agents": [{"position": [0, 0], "goal": [1, 0]}]}"#.to_owned(),
+        ),
+    ];
+    for (name, text) in scenes {
+        let path = dir.path().join(name);
+        std::fs::write(&path, format!("\u{feff}{text}")).unwrap();
+        let scene = load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(scene.agents.len(), 1, "{name}");
+    }
+    // And an error after the mark is still placed on its line and column.
+    let path = dir.path().join("bad.json");
+    std::fs::write(&path, "\u{feff}{\"agents\": [}").unwrap();
+    let m = load(&path).unwrap_err().to_string();
+    assert!(m.contains(":1:13"), "{m}");
+}
