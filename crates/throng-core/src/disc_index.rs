@@ -10,13 +10,45 @@
 
 use glam::{DVec2, Vec2};
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// A small hasher for cell coordinates (SipHash's resistance to chosen keys buys nothing
+/// here, and a query hashes a cell for every cell it visits).
+#[derive(Clone, Copy, Debug, Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        // A final mix, so that neighbouring cells land in distant buckets.
+        let mut h = self.0;
+        h ^= h >> 31;
+        h = h.wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        h ^ (h >> 29)
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.write_u64(*b as u64);
+        }
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(23) ^ v).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    }
+
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+}
+
+type Cells = HashMap<(i64, i64), Vec<u32>, BuildHasherDefault<CellHasher>>;
 
 /// A set of discs (centre, radius) indexed for nearness queries. Each disc has a key, the
 /// number of discs inserted before it.
 #[derive(Clone, Debug, Default)]
 pub struct DiscIndex {
     cell: f64,
-    cells: HashMap<(i64, i64), Vec<u32>>,
+    cells: Cells,
     discs: Vec<(Vec2, f32)>,
     /// The largest radius, m.
     widest: f32,
@@ -46,6 +78,16 @@ impl DiscIndex {
     /// All the discs at once, keys in order, with cells sized for them: at least twice the
     /// largest radius, and no more than about four cells per disc over their extent.
     pub fn build(centers: &[Vec2], radii: &[f32]) -> Self {
+        let mut index = DiscIndex::default();
+        index.rebuild(centers, radii);
+        index
+    }
+
+    /// Replaces every disc by `centers` and `radii`, keys in order, with cells sized as
+    /// [`DiscIndex::build`] sizes them (rounded to a quarter power of two, so that a crowd
+    /// that moves a little keeps its cells): the way to index a new state of a crowd at
+    /// every step without allocating anew.
+    pub fn rebuild(&mut self, centers: &[Vec2], radii: &[f32]) {
         debug_assert_eq!(centers.len(), radii.len());
         let widest = radii.iter().fold(0.0f32, |m, r| m.max(*r)) as f64;
         let (mut lo, mut hi) = (DVec2::INFINITY, DVec2::NEG_INFINITY);
@@ -57,11 +99,26 @@ impl DiscIndex {
         let budget = (4 * centers.len()).max(16) as f64;
         let spread = (extent.x.max(1e-3) * extent.y.max(1e-3) / budget).sqrt();
         let cell = (2.0 * widest).max(spread).max(1e-3);
-        let mut index = DiscIndex::with_cell(cell as f32);
-        for (c, r) in centers.iter().zip(radii) {
-            index.insert(*c, *r);
+        let cell = (4.0 * cell.log2()).ceil() / 4.0;
+        let cell = if cell.is_finite() { cell.exp2() } else { 1.0 };
+        if cell == self.cell {
+            // Keep the cells (and their buffers) that held discs last time; drop the others.
+            self.cells.retain(|_, keys| {
+                let keep = !keys.is_empty();
+                keys.clear();
+                keep
+            });
+        } else {
+            self.cells.clear();
+            self.cell = cell;
         }
-        index
+        self.discs.clear();
+        self.widest = 0.0;
+        self.lo = (i64::MAX, i64::MAX);
+        self.hi = (i64::MIN, i64::MIN);
+        for (c, r) in centers.iter().zip(radii) {
+            self.insert(*c, *r);
+        }
     }
 
     /// The cell of `p`: its coordinates, saturated far out (f64 holds every f32).
@@ -112,7 +169,8 @@ impl DiscIndex {
         if self.discs.is_empty() {
             return;
         }
-        let reach = reach.max(0.0);
+        // A little wider, so that rounding cannot hide a disc the exact test takes.
+        let reach = reach.max(0.0) * (1.0 + 1e-4);
         let (a, b) = (
             self.cell_of(p - Vec2::splat(reach)),
             self.cell_of(p + Vec2::splat(reach)),
@@ -139,7 +197,9 @@ impl DiscIndex {
                 .collect();
             cells.sort_unstable_by_key(|c| (c.1, c.0));
             for c in cells {
-                self.cells[c].iter().for_each(|&k| f(k));
+                if let Some(keys) = self.cells.get(c) {
+                    keys.iter().for_each(|&k| f(k));
+                }
             }
         }
     }
@@ -171,19 +231,35 @@ impl DiscIndex {
         best
     }
 
-    /// The disc nearest to `p`'s edge by gap (centre distance minus both radii, m;
-    /// negative for an overlap) among all but `except`, with that gap; ties go to the
-    /// lower key. `None` without another disc.
+    /// The disc nearest to `p`'s edge by gap (centre distance minus the sum of both radii,
+    /// `distance − (radius + r)`, m; negative for an overlap) among all but `except`, with
+    /// that gap; ties go to the lower key. `None` without another disc.
     pub fn nearest_gap(&self, p: Vec2, radius: f32, except: Option<u32>) -> Option<(u32, f32)> {
+        self.nearest_gap_below(p, radius, except, f32::INFINITY)
+    }
+
+    /// As [`DiscIndex::nearest_gap`], but only a disc whose gap is below `bound` (m)
+    /// counts, and the search stops as soon as no further disc can be below it: the way to
+    /// find the smallest gap over a whole crowd without walking far from every disc.
+    pub fn nearest_gap_below(
+        &self,
+        p: Vec2,
+        radius: f32,
+        except: Option<u32>,
+        bound: f32,
+    ) -> Option<(u32, f32)> {
+        if self.discs.is_empty() {
+            return None;
+        }
         let mut best: Option<(u32, f32)> = None;
         let consider = |k: u32, best: &mut Option<(u32, f32)>| {
             if Some(k) == except {
                 return;
             }
             let (q, r) = self.discs[k as usize];
-            let gap = p.distance(q) - radius - r;
+            let gap = p.distance(q) - (radius + r);
             let better = match *best {
-                None => true,
+                None => gap < bound,
                 Some((bk, bg)) => gap < bg || (gap == bg && k < bk),
             };
             if better {
@@ -192,12 +268,23 @@ impl DiscIndex {
         };
         // Look ever wider, until what lies further cannot be nearer than the best found.
         let mut reach = (self.cell as f32).max(radius + self.widest);
-        let span = (self.hi.0 - self.lo.0).max(self.hi.1 - self.lo.1) as f64 + 2.0;
-        let far = (span * self.cell) as f32;
+        // Once the reach passes every occupied cell, a wider look finds nothing more.
+        let (px, py) = (p.x as f64, p.y as f64);
+        let (x0, x1) = (
+            self.lo.0 as f64 * self.cell,
+            (self.hi.0 + 1) as f64 * self.cell,
+        );
+        let (y0, y1) = (
+            self.lo.1 as f64 * self.cell,
+            (self.hi.1 + 1) as f64 * self.cell,
+        );
+        let far = [px - x0, x1 - px, py - y0, y1 - py]
+            .into_iter()
+            .fold(self.cell, f64::max) as f32;
         loop {
             self.for_each_candidate(p, reach, |k| consider(k, &mut best));
-            let done = best.is_some_and(|(_, g)| g + radius + self.widest <= reach);
-            if done || reach > far {
+            let limit = best.map_or(bound, |(_, g)| g);
+            if limit + radius + self.widest <= reach || reach > far {
                 return best;
             }
             reach *= 2.0;
@@ -228,7 +315,7 @@ mod tests {
             if Some(k as u32) == except {
                 continue;
             }
-            let g = p.distance(*q) - r - rq;
+            let g = p.distance(*q) - (r + rq);
             if best.is_none_or(|(_, b)| g < b) {
                 best = Some((k as u32, g));
             }
@@ -243,7 +330,8 @@ mod tests {
                 ((-50.0f32..50.0, -50.0f32..50.0), 0.05f32..3.0), 0..80),
             probe in ((-60.0f32..60.0, -60.0f32..60.0), 0.05f32..3.0),
             far in prop_oneof![Just(0.0f32), Just(9.0e6f32)],
-            incremental in any::<bool>(),
+            mode in 0u8..3,
+            bound in prop_oneof![Just(f32::INFINITY), -2.0f32..20.0],
         ) {
             let discs: Vec<(Vec2, f32)> = discs
                 .into_iter()
@@ -251,13 +339,22 @@ mod tests {
                 .collect();
             let p = Vec2::new(probe.0.0 + far, probe.0.1);
             let r = probe.1;
-            let index = if incremental {
-                let mut i = DiscIndex::with_cell(1.7);
-                discs.iter().for_each(|(c, r)| { i.insert(*c, *r); });
-                i
-            } else {
-                let (c, rs): (Vec<Vec2>, Vec<f32>) = discs.iter().copied().unzip();
-                DiscIndex::build(&c, &rs)
+            let (c, rs): (Vec<Vec2>, Vec<f32>) = discs.iter().copied().unzip();
+            let index = match mode {
+                0 => {
+                    let mut i = DiscIndex::with_cell(1.7);
+                    discs.iter().for_each(|(c, r)| { i.insert(*c, *r); });
+                    i
+                }
+                1 => DiscIndex::build(&c, &rs),
+                _ => {
+                    // Reused: first another crowd, then a shifted one, then these discs.
+                    let mut i = DiscIndex::build(&[Vec2::new(far, 0.0)], &[5.0]);
+                    let shifted: Vec<Vec2> = c.iter().map(|v| *v + Vec2::new(0.3, 0.0)).collect();
+                    i.rebuild(&shifted, &rs);
+                    i.rebuild(&c, &rs);
+                    i
+                }
             };
             prop_assert_eq!(
                 index.overlapping(p, r, 1e-4).map(|o| o.0),
@@ -273,7 +370,9 @@ mod tests {
             let except = (!discs.is_empty()).then_some(0);
             let got = index.nearest_gap(p, r, except);
             let want = brute_gap(&discs, p, r, except);
-            prop_assert_eq!(got.map(|g| g.0), want.map(|g| g.0));
+            prop_assert_eq!(got, want);
+            let below = index.nearest_gap_below(p, r, except, bound);
+            prop_assert_eq!(below, want.filter(|g| g.1 < bound));
         }
     }
 
