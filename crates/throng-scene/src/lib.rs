@@ -129,7 +129,6 @@ mod resolve;
 pub mod rng;
 mod scene;
 mod schema;
-mod spatial;
 pub mod steersuite;
 mod validate;
 mod world;

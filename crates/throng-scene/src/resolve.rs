@@ -9,7 +9,7 @@ use crate::scene::{AgentSpec, Avoidance, ObstacleSpec, Release, Scene, Simulatio
 use crate::schema::{
     AgentFields, GoalDef, RawAgent, RawDefaults, RawGroup, RawScene, RawSpawner, P2,
 };
-use crate::validate::{check_polygon, Placer, MAX_AGENTS};
+use crate::validate::{check_polygon, obstacle_set, Placer, MAX_AGENTS};
 use std::path::Path;
 use throng_core::glam::Vec2;
 use throng_core::{AgentParams, ObstacleKind};
@@ -553,13 +553,10 @@ pub(crate) fn resolve(raw: RawScene, src: &Source<'_>, origin: &Path) -> Result<
     let obstacle_names = (0..obstacle_specs.len())
         .map(|i| format!("obstacles[{i}]"))
         .collect();
+    let obstacle_set = obstacle_set(&obstacle_specs)
+        .map_err(|(i, e)| r.err(&format!("obstacles[{i}].vertices"), e.to_string()))?;
     let mut crowd = Crowd {
-        placer: Placer::new(
-            &obstacle_specs,
-            obstacle_names,
-            max_radius,
-            sim.allow_overlap,
-        ),
+        placer: Placer::new(obstacle_set, obstacle_names, max_radius, sim.allow_overlap),
         agents: Vec::new(),
     };
     agents(&r, &raw, &agent_kinds, &mut crowd)?;

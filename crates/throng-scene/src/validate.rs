@@ -2,10 +2,13 @@
 //! obstacles, overlapping each other). Numeric ranges are in [`crate::limits`].
 
 use crate::scene::ObstacleSpec;
-use crate::spatial::{Contact, DiscHash, ObstacleIndex};
 use throng_core::glam::Vec2;
-use throng_core::obstacles::validate_polygon;
-use throng_core::{ObstacleError, ObstacleKind};
+use throng_core::obstacles::{validate_polygon, DiscContact};
+use throng_core::{DiscIndex, ObstacleError, ObstacleKind, ObstacleSet};
+
+/// Discs closer than this fraction of their radii sum (or of the radius, for an edge) are
+/// taken as merely touching, so that agents placed exactly side by side are accepted.
+pub(crate) const TOUCH: f32 = 1e-5;
 
 /// Most agents a scene may hold at the start (and most a spawner may add): beyond this a
 /// typo such as `count = 4000000000` would exhaust memory instead of giving an error.
@@ -69,6 +72,20 @@ pub(crate) fn check_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(),
     })
 }
 
+/// The obstacles of a scene (each already checked by [`check_polygon`]) in core's index;
+/// on an error, the position of the polygon refused.
+pub(crate) fn obstacle_set(specs: &[ObstacleSpec]) -> Result<ObstacleSet, (usize, ObstacleError)> {
+    let mut set = ObstacleSet::new();
+    set.add_all(specs.iter().map(|o| (o.vertices.as_slice(), o.kind)))?;
+    Ok(set)
+}
+
+/// How a disc of radius `r` at `p` meets `obstacles`, an edge counting only when it is
+/// nearer than `r` by more than the fraction [`TOUCH`] of `r`.
+pub(crate) fn contact(obstacles: &ObstacleSet, p: Vec2, r: f32) -> Option<DiscContact> {
+    obstacles.disc_contact(p, r * (1.0 - TOUCH))
+}
+
 /// What stops an agent from starting where it was put.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Conflict {
@@ -82,9 +99,9 @@ pub(crate) enum Conflict {
 
 /// Start positions accepted so far, and the obstacles they must keep clear of.
 pub(crate) struct Placer {
-    obstacles: ObstacleIndex,
+    obstacles: ObstacleSet,
     obstacle_names: Vec<String>,
-    discs: DiscHash,
+    discs: DiscIndex,
     positions: Vec<(Vec2, f32)>,
     origins: Vec<u32>,
     origin_names: Vec<String>,
@@ -93,18 +110,18 @@ pub(crate) struct Placer {
 }
 
 impl Placer {
-    /// A placer for agents of radius at most `max_radius` (m) among `obstacles`, named in
-    /// messages by `obstacle_names`.
+    /// A placer for agents of radius at most `max_radius` (m) among `obstacles` (see
+    /// [`obstacle_set`]), named in messages by `obstacle_names`.
     pub fn new(
-        obstacles: &[ObstacleSpec],
+        obstacles: ObstacleSet,
         obstacle_names: Vec<String>,
         max_radius: f32,
         allow_overlap: bool,
     ) -> Self {
         Placer {
-            obstacles: ObstacleIndex::new(obstacles, 2.0 * max_radius),
+            obstacles,
             obstacle_names,
-            discs: DiscHash::new(max_radius),
+            discs: DiscIndex::with_cell(2.0 * max_radius.max(1e-3)),
             positions: Vec::new(),
             origins: Vec::new(),
             origin_names: Vec::new(),
@@ -125,9 +142,11 @@ impl Placer {
 
     /// As [`Placer::conflict`], with overlaps allowed or not as asked.
     pub fn conflict_with(&self, p: Vec2, r: f32, allow_overlap: bool) -> Option<Conflict> {
-        match self.obstacles.contact(p, r) {
-            Some(Contact::Inside { obstacle }) => return Some(Conflict::InsideObstacle(obstacle)),
-            Some(Contact::Overlap { obstacle, distance }) if !allow_overlap => {
+        match contact(&self.obstacles, p, r) {
+            Some(DiscContact::Inside { obstacle }) => {
+                return Some(Conflict::InsideObstacle(obstacle))
+            }
+            Some(DiscContact::Overlap { obstacle, distance }) if !allow_overlap => {
                 return Some(Conflict::ObstacleOverlap(obstacle, distance))
             }
             _ => {}
@@ -136,13 +155,13 @@ impl Placer {
             return None;
         }
         self.discs
-            .overlapping(p, r)
+            .overlapping(p, r, TOUCH)
             .map(|(id, d)| Conflict::Agent(id, d))
     }
 
     /// Whether a disc at `p` of radius `r` is clear of every obstacle (agents aside).
     pub fn clear_of_obstacles(&self, p: Vec2, r: f32) -> bool {
-        self.obstacles.contact(p, r).is_none()
+        contact(&self.obstacles, p, r).is_none()
     }
 
     /// Accepts a disc; its id is the number accepted before it.
@@ -242,12 +261,8 @@ mod tests {
             ],
             kind: ObstacleKind::Solid,
         };
-        let mut p = Placer::new(
-            std::slice::from_ref(&block),
-            vec!["obstacles[0]".into()],
-            0.5,
-            false,
-        );
+        let set = obstacle_set(std::slice::from_ref(&block)).unwrap();
+        let mut p = Placer::new(set.clone(), vec!["obstacles[0]".into()], 0.5, false);
         p.begin("agents[0]".into());
         assert_eq!(p.conflict(Vec2::new(-2.0, 0.0), 0.5), None);
         p.add(Vec2::new(-2.0, 0.0), 0.5);
@@ -262,7 +277,7 @@ mod tests {
             p.conflict(Vec2::new(1.0, 1.0), 0.5),
             Some(Conflict::InsideObstacle(0))
         );
-        let mut lax = Placer::new(&[block], vec!["obstacles[0]".into()], 0.5, true);
+        let mut lax = Placer::new(set, vec!["obstacles[0]".into()], 0.5, true);
         lax.add(Vec2::new(-2.0, 0.0), 0.5);
         assert_eq!(lax.conflict(Vec2::new(-2.5, 0.0), 0.5), None);
         assert_eq!(lax.conflict(Vec2::new(2.2, 1.0), 0.5), None);

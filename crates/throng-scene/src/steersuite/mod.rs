@@ -93,6 +93,7 @@ mod xml;
 use crate::error::SceneError;
 use crate::resolve::scene_name;
 use crate::scene::{Scene, Simulation, Stop};
+use crate::validate::{obstacle_set, Placer};
 use agents::{Dropped, Maker};
 use obstacles::{Obstacles, Region};
 use placement::Placement;
@@ -291,7 +292,12 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
         .iter()
         .map(|m| m.radius)
         .fold(DEFAULT_RADIUS, f32::max);
-    let mut placement = Placement::new(&r, &obstacles, max_radius, header.world, header.seed);
+    let set = obstacle_set(&obstacles.specs).map_err(|(i, e)| {
+        let name = obstacles.names.get(i).map_or("an obstacle", |n| n.as_str());
+        SceneError::new(origin, format!("{name}: {e}"))
+    })?;
+    let placer = Placer::new(set, obstacles.names.clone(), max_radius, true);
+    let mut placement = Placement::new(&r, placer, header.world, header.seed);
     for (index, m) in makers.iter().enumerate() {
         placement.place(index, m)?;
     }

@@ -19,12 +19,11 @@ use crate::generators::random_point;
 use crate::limits::{self, Limit};
 use crate::rng::Rng;
 use crate::scene::ObstacleSpec;
-use crate::spatial::{BoxHash, ObstacleIndex};
-use crate::validate::check_polygon;
+use crate::validate::{check_polygon, contact, obstacle_set};
 use roxmltree::Node;
 use std::f32::consts::PI;
 use throng_core::glam::Vec2;
-use throng_core::ObstacleKind;
+use throng_core::{DiscIndex, ObstacleKind};
 
 /// Angles (`thetaY`), degrees.
 const ANGLE: Limit = Limit {
@@ -217,6 +216,49 @@ pub(crate) fn shrink(lo: Vec2, hi: Vec2, margin: f32) -> (Vec2, Vec2) {
     )
 }
 
+/// The boxes of the regions placed so far, for "does this disc touch any of them?": their
+/// centres in a [`DiscIndex`], each with the radius of its circumscribed circle.
+struct PlacedBoxes {
+    centres: DiscIndex,
+    boxes: Vec<(Vec2, Vec2)>,
+    /// The largest circumscribed radius, m.
+    widest: f32,
+}
+
+impl PlacedBoxes {
+    /// No boxes yet; the largest will have sides of about `side` m.
+    fn new(side: f32) -> Self {
+        PlacedBoxes {
+            centres: DiscIndex::with_cell(2.0 * side),
+            boxes: Vec::new(),
+            widest: 0.0,
+        }
+    }
+
+    /// Adds the box `min`–`max`.
+    fn insert(&mut self, min: Vec2, max: Vec2) {
+        let radius = (max - min).length() / 2.0;
+        self.widest = self.widest.max(radius);
+        self.centres.insert((min + max) / 2.0, radius);
+        self.boxes.push((min, max));
+    }
+
+    /// Whether the disc of radius `r` at `p` overlaps a box: its centre is nearer than `r`
+    /// to the box (strictly, so that a disc merely touching a box does not count).
+    fn overlaps_disc(&self, p: Vec2, r: f32) -> bool {
+        let mut hit = false;
+        // A box the disc meets has its centre within r + its circumscribed radius (a
+        // little more, for rounding; the exact test follows).
+        let reach = (r + self.widest) * (1.0 + 1e-4);
+        self.centres.for_each_within(p, reach, |k, _| {
+            if let Some(&(lo, hi)) = self.boxes.get(k as usize) {
+                hit |= p.distance_squared(p.clamp(lo, hi)) < r * r;
+            }
+        });
+        hit
+    }
+}
+
 /// Places the boxes of every region, in file order, after the fixed obstacles in `out`.
 pub(crate) fn place_regions(
     r: &Reader<'_>,
@@ -227,16 +269,22 @@ pub(crate) fn place_regions(
     if regions.is_empty() {
         return Ok(());
     }
-    let fixed = ObstacleIndex::new(&out.specs, 0.0);
+    let fixed = obstacle_set(&out.specs).map_err(|(i, e)| {
+        r.err(
+            regions[0].node,
+            &regions[0].field,
+            format!("{}: {e}", out.names.get(i).map_or("an obstacle", |n| n)),
+        )
+    })?;
     let widest = regions.iter().map(|g| g.size).fold(0.0f32, f32::max);
-    let mut boxes = BoxHash::new(2.0 * widest);
+    let mut boxes = PlacedBoxes::new(widest);
     for region in regions {
         let line = r.line(region.node);
         let mut rng = Rng::new(seed, region.stream);
         let half = Vec2::splat(region.size / 2.0);
         let (lo, hi) = shrink(region.min, region.max, region.size);
-        let clear = |c: Vec2, boxes: &BoxHash| {
-            fixed.contact(c, region.size).is_none() && !boxes.overlaps_disc(c, region.size)
+        let clear = |c: Vec2, boxes: &PlacedBoxes| {
+            contact(&fixed, c, region.size).is_none() && !boxes.overlaps_disc(c, region.size)
         };
         for k in 0..region.count {
             let Some(c) = (0..PLACEMENT_TRIES)
@@ -267,4 +315,24 @@ pub(crate) fn place_regions(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn discs_touch_boxes_only_when_nearer_than_their_radius() {
+        let mut h = PlacedBoxes::new(1.0);
+        h.insert(Vec2::new(0.0, 0.0), Vec2::new(1.0, 1.0));
+        h.insert(Vec2::new(-10.0, 5.0), Vec2::new(10.0, 6.0));
+        assert!(h.overlaps_disc(Vec2::new(0.5, 0.5), 0.1), "inside");
+        assert!(h.overlaps_disc(Vec2::new(1.5, 0.5), 0.6));
+        assert!(!h.overlaps_disc(Vec2::new(1.5, 0.5), 0.5), "touching only");
+        assert!(
+            h.overlaps_disc(Vec2::new(-9.0, 4.5), 0.6),
+            "a box much wider than a cell"
+        );
+        assert!(!h.overlaps_disc(Vec2::new(3.0, 3.0), 1.0));
+    }
 }

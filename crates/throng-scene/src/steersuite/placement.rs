@@ -8,7 +8,7 @@
 //! [`RANDOM_TARGET_CLEARANCE`], that far from every obstacle.
 
 use super::agents::{GoalSpec, Maker, MakerKind};
-use super::obstacles::{shrink, Obstacles};
+use super::obstacles::shrink;
 use super::xml::{Reader, XResult};
 use super::{
     EMITTER_COUNT, GOAL_RADIUS_FACTOR, MAX_NEIGHBORS, MAX_SPEED_FACTOR, NEIGHBOR_DIST,
@@ -59,17 +59,11 @@ fn params(m: &Maker<'_, '_>) -> AgentParams {
 }
 
 impl<'r, 'a> Placement<'r, 'a> {
-    /// A placement among `obstacles` for agents of radius at most `max_radius` (m).
-    pub fn new(
-        r: &'r Reader<'a>,
-        obstacles: &Obstacles,
-        max_radius: f32,
-        world: Option<(Vec2, Vec2)>,
-        seed: u64,
-    ) -> Self {
+    /// A placement checked by `placer` (the obstacles, overlaps allowed).
+    pub fn new(r: &'r Reader<'a>, placer: Placer, world: Option<(Vec2, Vec2)>, seed: u64) -> Self {
         Placement {
             r,
-            placer: Placer::new(&obstacles.specs, obstacles.names.clone(), max_radius, true),
+            placer,
             world,
             seed,
             out: Placed::default(),
