@@ -3,10 +3,12 @@
 //! The step has its own neighbour grid, rebuilt every step and shaped for its k-nearest
 //! query. Everything else that asks which discs lie near a point (placing a scene's
 //! agents one by one without overlaps, spawning into a crowd, measuring separations and
-//! collisions) asks this index: discs are put into square cells by their centres, in a
-//! hash map of cells, one by one or all at once, and a query visits the cells a disc of
-//! the query's reach can touch. Results never depend on the hash map's order: every
-//! query answers by key (the order of insertion).
+//! collisions) asks this index: discs are put into square cells by their centres, and a
+//! query visits the cells a disc of the query's reach can touch. Discs given all at once
+//! ([`DiscIndex::build`], [`DiscIndex::rebuild`]) go into a dense grid sorted by cell
+//! (a counting sort: two arrays, no allocation per cell); discs inserted one by one go into
+//! a hash map of cells. Results never depend on the hash map's order: every query answers
+//! by key (the order of insertion).
 
 use glam::{DVec2, Vec2};
 use std::collections::HashMap;
@@ -43,18 +45,61 @@ impl Hasher for CellHasher {
 
 type Cells = HashMap<(i64, i64), Vec<u32>, BuildHasherDefault<CellHasher>>;
 
+/// The discs given all at once: a grid of `nx × ny` cells from cell `(x0, y0)`, the keys
+/// of cell `c` (row-major) at `items[start[c]..start[c + 1]]`, ascending.
+#[derive(Clone, Debug, Default)]
+struct Dense {
+    x0: i64,
+    y0: i64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Dense {
+    /// The keys in cells `x0..=x1` of row `y` (all in the grid): one slice, for the cells
+    /// of a row lie side by side.
+    fn row(&self, y: i64, x0: i64, x1: i64) -> &[u32] {
+        let row = (y - self.y0) as usize * self.nx;
+        let (a, b) = (
+            row + (x0 - self.x0) as usize,
+            row + (x1 - self.x0) as usize + 1,
+        );
+        match (self.start.get(a), self.start.get(b)) {
+            (Some(&a), Some(&b)) => self.items.get(a as usize..b as usize).unwrap_or(&[]),
+            _ => &[],
+        }
+    }
+
+    /// Its cells' box (lower and upper cell coordinates), `None` when it has no cells.
+    fn bounds(&self) -> Option<((i64, i64), (i64, i64))> {
+        (self.nx > 0 && self.ny > 0).then(|| {
+            (
+                (self.x0, self.y0),
+                (self.x0 + self.nx as i64 - 1, self.y0 + self.ny as i64 - 1),
+            )
+        })
+    }
+}
+
 /// A set of discs (centre, radius) indexed for nearness queries. Each disc has a key, the
 /// number of discs inserted before it.
 #[derive(Clone, Debug, Default)]
 pub struct DiscIndex {
     cell: f64,
+    /// The discs of the last [`DiscIndex::rebuild`].
+    dense: Dense,
+    /// The discs inserted one by one since.
     cells: Cells,
     discs: Vec<(Vec2, f32)>,
     /// The largest radius, m.
     widest: f32,
-    /// Lower and upper occupied cell coordinates.
+    /// Lower and upper occupied cell coordinates of `cells`.
     lo: (i64, i64),
     hi: (i64, i64),
+    /// Each disc's cell, while rebuilding.
+    scratch: Vec<(i64, i64)>,
 }
 
 impl DiscIndex {
@@ -84,12 +129,11 @@ impl DiscIndex {
     }
 
     /// Replaces every disc by `centers` and `radii`, keys in order, with cells sized as
-    /// [`DiscIndex::build`] sizes them (rounded to a quarter power of two, so that a crowd
-    /// that moves a little keeps its cells): the way to index a new state of a crowd at
-    /// every step without allocating anew.
+    /// [`DiscIndex::build`] sizes them: the way to index a new state of a crowd at every
+    /// step without allocating anew.
     pub fn rebuild(&mut self, centers: &[Vec2], radii: &[f32]) {
         debug_assert_eq!(centers.len(), radii.len());
-        let widest = radii.iter().fold(0.0f32, |m, r| m.max(*r)) as f64;
+        let widest = radii.iter().fold(0.0f32, |m, r| m.max(*r));
         let (mut lo, mut hi) = (DVec2::INFINITY, DVec2::NEG_INFINITY);
         for c in centers.iter().filter(|c| c.is_finite()) {
             lo = lo.min(c.as_dvec2());
@@ -98,27 +142,77 @@ impl DiscIndex {
         let extent = if lo.x <= hi.x { hi - lo } else { DVec2::ZERO };
         let budget = (4 * centers.len()).max(16) as f64;
         let spread = (extent.x.max(1e-3) * extent.y.max(1e-3) / budget).sqrt();
-        let cell = (2.0 * widest).max(spread).max(1e-3);
-        let cell = (4.0 * cell.log2()).ceil() / 4.0;
-        let cell = if cell.is_finite() { cell.exp2() } else { 1.0 };
-        if cell == self.cell {
-            // Keep the cells (and their buffers) that held discs last time; drop the others.
-            self.cells.retain(|_, keys| {
-                let keep = !keys.is_empty();
-                keys.clear();
-                keep
-            });
-        } else {
-            self.cells.clear();
-            self.cell = cell;
+        let cell = (2.0 * widest as f64).max(spread).max(1e-3);
+        // Wider cells while the grid over the extent would hold more than the budget (a
+        // crowd in a line); each doubling cuts the count about fourfold.
+        let mut cell = if cell.is_finite() { cell } else { 1.0 };
+        while (extent.x / cell + 1.0) * (extent.y / cell + 1.0) > budget && cell < 1e300 {
+            cell *= 2.0;
         }
+        self.cell = cell;
+        self.cells.clear();
         self.discs.clear();
-        self.widest = 0.0;
         self.lo = (i64::MAX, i64::MAX);
         self.hi = (i64::MIN, i64::MIN);
-        for (c, r) in centers.iter().zip(radii) {
-            self.insert(*c, *r);
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.clear();
+        let (mut c0, mut c1) = ((i64::MAX, i64::MAX), (i64::MIN, i64::MIN));
+        for c in centers {
+            let k = self.cell_of(*c);
+            c0 = (c0.0.min(k.0), c0.1.min(k.1));
+            c1 = (c1.0.max(k.0), c1.1.max(k.1));
+            scratch.push(k);
         }
+        let area = if centers.is_empty() {
+            0
+        } else {
+            (c1.0 - c0.0 + 1) as u128 * (c1.1 - c0.1 + 1) as u128
+        };
+        let d = &mut self.dense;
+        if area == 0 || area > 2 * budget as u128 {
+            // No discs, or one far from the others (not a finite point, say): the hash map.
+            d.nx = 0;
+            d.ny = 0;
+            self.widest = 0.0;
+            for (c, r) in centers.iter().zip(radii) {
+                self.insert(*c, *r);
+            }
+            self.scratch = scratch;
+            return;
+        }
+        (d.x0, d.y0) = c0;
+        d.nx = (c1.0 - c0.0 + 1) as usize;
+        d.ny = (c1.1 - c0.1 + 1) as usize;
+        let nx = d.nx;
+        let index = |k: &(i64, i64)| (k.1 - c0.1) as usize * nx + (k.0 - c0.0) as usize;
+        let cells = d.nx * d.ny;
+        // A counting sort: `start[c + 1]` counts cell c, then holds where it ends; filled
+        // from the end through the discs backwards, each start comes down to its place and
+        // the keys of a cell ascend.
+        d.start.clear();
+        d.start.resize(cells + 1, 0);
+        for k in &scratch {
+            d.start[index(k) + 1] += 1;
+        }
+        for c in 0..cells {
+            d.start[c + 1] += d.start[c];
+        }
+        d.items.clear();
+        d.items.resize(centers.len(), 0);
+        for (key, k) in scratch.iter().enumerate().rev() {
+            let c = index(k) + 1;
+            d.start[c] -= 1;
+            d.items[d.start[c] as usize] = key as u32;
+        }
+        // `start[c + 1]` is now where cell c starts: shift down by one.
+        d.start.copy_within(1.., 0);
+        if let Some(last) = d.start.last_mut() {
+            *last = centers.len() as u32;
+        }
+        self.discs
+            .extend(centers.iter().copied().zip(radii.iter().copied()));
+        self.widest = widest;
+        self.scratch = scratch;
     }
 
     /// The cell of `p`: its coordinates, saturated far out (f64 holds every f32).
@@ -146,6 +240,11 @@ impl DiscIndex {
         key
     }
 
+    /// The side of the cells, m.
+    pub fn cell_side(&self) -> f32 {
+        self.cell as f32
+    }
+
     /// Number of discs.
     pub fn len(&self) -> usize {
         self.discs.len()
@@ -162,9 +261,10 @@ impl DiscIndex {
     }
 
     /// Calls `f(key)` for every disc whose centre may lie within `reach` of `p` (m): all
-    /// the discs of the cells a circle of that radius touches, in cell order (a superset:
-    /// check the distance). When that box holds more cells than are occupied, the occupied
-    /// cells are visited instead, sorted.
+    /// the discs of the cells a circle of that radius touches (a superset: check the
+    /// distance), first those of the dense grid, then those inserted one by one. When the
+    /// box holds more cells than the hash map has, its occupied cells are visited instead,
+    /// sorted.
     fn for_each_candidate(&self, p: Vec2, reach: f32, mut f: impl FnMut(u32)) {
         if self.discs.is_empty() {
             return;
@@ -175,6 +275,18 @@ impl DiscIndex {
             self.cell_of(p - Vec2::splat(reach)),
             self.cell_of(p + Vec2::splat(reach)),
         );
+        if let Some((lo, hi)) = self.dense.bounds() {
+            let (x0, y0) = (a.0.max(lo.0), a.1.max(lo.1));
+            let (x1, y1) = (b.0.min(hi.0), b.1.min(hi.1));
+            if x0 <= x1 {
+                for y in y0..=y1 {
+                    self.dense.row(y, x0, x1).iter().for_each(|&k| f(k));
+                }
+            }
+        }
+        if self.cells.is_empty() {
+            return;
+        }
         let (x0, y0) = (a.0.max(self.lo.0), a.1.max(self.lo.1));
         let (x1, y1) = (b.0.min(self.hi.0), b.1.min(self.hi.1));
         if x0 > x1 || y0 > y1 {
@@ -205,7 +317,7 @@ impl DiscIndex {
     }
 
     /// Calls `f(key, distance²)` for every disc whose centre lies closer to `p` than
-    /// `radius` (m), in cell order.
+    /// `radius` (m), in an order that depends on the discs only.
     pub fn for_each_within(&self, p: Vec2, radius: f32, mut f: impl FnMut(u32, f32)) {
         let radius_sq = radius * radius;
         self.for_each_candidate(p, radius, |k| {
@@ -270,14 +382,16 @@ impl DiscIndex {
         let mut reach = (self.cell as f32).max(radius + self.widest);
         // Once the reach passes every occupied cell, a wider look finds nothing more.
         let (px, py) = (p.x as f64, p.y as f64);
-        let (x0, x1) = (
-            self.lo.0 as f64 * self.cell,
-            (self.hi.0 + 1) as f64 * self.cell,
-        );
-        let (y0, y1) = (
-            self.lo.1 as f64 * self.cell,
-            (self.hi.1 + 1) as f64 * self.cell,
-        );
+        let (lo, hi) = match self.dense.bounds() {
+            Some((dlo, dhi)) if !self.cells.is_empty() => (
+                (dlo.0.min(self.lo.0), dlo.1.min(self.lo.1)),
+                (dhi.0.max(self.hi.0), dhi.1.max(self.hi.1)),
+            ),
+            Some(b) => b,
+            None => (self.lo, self.hi),
+        };
+        let (x0, x1) = (lo.0 as f64 * self.cell, (hi.0 + 1) as f64 * self.cell);
+        let (y0, y1) = (lo.1 as f64 * self.cell, (hi.1 + 1) as f64 * self.cell);
         let far = [px - x0, x1 - px, py - y0, y1 - py]
             .into_iter()
             .fold(self.cell, f64::max) as f32;
@@ -330,7 +444,7 @@ mod tests {
                 ((-50.0f32..50.0, -50.0f32..50.0), 0.05f32..3.0), 0..80),
             probe in ((-60.0f32..60.0, -60.0f32..60.0), 0.05f32..3.0),
             far in prop_oneof![Just(0.0f32), Just(9.0e6f32)],
-            mode in 0u8..3,
+            mode in 0u8..4,
             bound in prop_oneof![Just(f32::INFINITY), -2.0f32..20.0],
         ) {
             let discs: Vec<(Vec2, f32)> = discs
@@ -347,6 +461,13 @@ mod tests {
                     i
                 }
                 1 => DiscIndex::build(&c, &rs),
+                3 => {
+                    // Half built at once, the rest inserted one by one.
+                    let h = c.len() / 2;
+                    let mut i = DiscIndex::build(&c[..h], &rs[..h]);
+                    discs[h..].iter().for_each(|(c, r)| { i.insert(*c, *r); });
+                    i
+                }
                 _ => {
                     // Reused: first another crowd, then a shifted one, then these discs.
                     let mut i = DiscIndex::build(&[Vec2::new(far, 0.0)], &[5.0]);

@@ -742,7 +742,7 @@ impl ObstacleSet {
             return Some(DiscContact::Inside { obstacle });
         }
         let bvh = self.bvh.as_ref()?;
-        if self.vertices.is_empty() || !(radius > 0.0) {
+        if self.vertices.is_empty() || radius.is_nan() || radius <= 0.0 {
             return None;
         }
         // A slightly wider box, so that rounding cannot hide an edge the exact test takes.
