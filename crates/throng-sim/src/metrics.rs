@@ -20,11 +20,12 @@
 //!   than `radius − 1 mm`. For a two-vertex wall the segment itself is the solid side.
 //!   `agents_inside_obstacle` counts agents that were inside in at least one observed state.
 //!
-//! Pairs are found with a per-state cell list ([`SeparationTracker`]), not by comparing all
-//! pairs, and edges through the obstacles' own spatial index ([`disc_inside`]).
+//! Pairs are found through a [`DiscIndex`] of each state ([`SeparationTracker`]), not by
+//! comparing all pairs, and edges through the obstacles' own spatial index ([`disc_inside`]).
 
 use glam::Vec2;
 use throng_core::obstacles::ObstacleSet;
+use throng_core::DiscIndex;
 
 /// How far (m) a disc may reach into an obstacle before the agent counts as inside it.
 pub const INSIDE_TOLERANCE: f32 = 1e-3;
@@ -32,108 +33,11 @@ pub const INSIDE_TOLERANCE: f32 = 1e-3;
 /// How far (m) two discs must overlap to count as colliding.
 pub const COLLISION_TOLERANCE: f32 = 1e-3;
 
-/// A uniform grid over a set of points, rebuilt for every observed state (counting sort of
-/// point indices by cell).
-#[derive(Clone, Debug, Default)]
-struct CellList {
-    origin: Vec2,
-    cell: f32,
-    nx: usize,
-    ny: usize,
-    /// `start[c]..start[c + 1]` indexes `items` for cell `c`.
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl CellList {
-    fn rebuild(&mut self, points: &[Vec2], min_cell: f32) {
-        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-        for &p in points {
-            lo = lo.min(p);
-            hi = hi.max(p);
-        }
-        // (Positions are finite by the world's invariants; should one not be, the grid
-        // degenerates to one cell instead of growing without bound.)
-        if points.is_empty() || !(hi - lo).is_finite() {
-            lo = Vec2::ZERO;
-            hi = Vec2::ZERO;
-        }
-        let extent = (hi - lo).max(Vec2::splat(1e-3));
-        // At least `min_cell`, and no more cells than about four per point.
-        let budget = (4 * points.len()).max(64) as f32;
-        let mut cell = min_cell.max(1e-3);
-        if (extent.x / cell + 1.0) * (extent.y / cell + 1.0) > budget {
-            cell = cell.max((extent.x * extent.y / budget).sqrt());
-            while (extent.x / cell + 1.0) * (extent.y / cell + 1.0) > budget {
-                cell *= 1.25;
-            }
-        }
-        self.origin = lo;
-        self.cell = cell;
-        self.nx = (extent.x / cell) as usize + 1;
-        self.ny = (extent.y / cell) as usize + 1;
-        let cells = self.nx * self.ny;
-        self.start.clear();
-        self.start.resize(cells + 1, 0);
-        for &p in points {
-            let c = self.cell_of(p);
-            self.start[c + 1] += 1;
-        }
-        for c in 0..cells {
-            self.start[c + 1] += self.start[c];
-        }
-        self.items.clear();
-        self.items.resize(points.len(), 0);
-        let mut fill: Vec<u32> = self.start[..cells].to_vec();
-        for (i, &p) in points.iter().enumerate() {
-            let c = self.cell_of(p);
-            self.items[fill[c] as usize] = i as u32;
-            fill[c] += 1;
-        }
-    }
-
-    fn coords(&self, p: Vec2) -> (usize, usize) {
-        let q = (p - self.origin) / self.cell;
-        let cx = (q.x.max(0.0) as usize).min(self.nx - 1);
-        let cy = (q.y.max(0.0) as usize).min(self.ny - 1);
-        (cx, cy)
-    }
-
-    fn cell_of(&self, p: Vec2) -> usize {
-        let (cx, cy) = self.coords(p);
-        cy * self.nx + cx
-    }
-
-    fn cell_items(&self, cx: usize, cy: usize) -> &[u32] {
-        let c = cy * self.nx + cx;
-        &self.items[self.start[c] as usize..self.start[c + 1] as usize]
-    }
-
-    /// Calls `f` with every cell at Chebyshev distance exactly `ring` from `(cx, cy)`.
-    fn for_ring(&self, cx: usize, cy: usize, ring: usize, mut f: impl FnMut(&[u32])) {
-        let (cx, cy, r) = (cx as isize, cy as isize, ring as isize);
-        let (nx, ny) = (self.nx as isize, self.ny as isize);
-        for y in (cy - r).max(0)..=(cy + r).min(ny - 1) {
-            let edge_row = y == cy - r || y == cy + r;
-            if edge_row {
-                for x in (cx - r).max(0)..=(cx + r).min(nx - 1) {
-                    f(self.cell_items(x as usize, y as usize));
-                }
-            } else {
-                for x in [cx - r, cx + r] {
-                    if (0..nx).contains(&x) {
-                        f(self.cell_items(x as usize, y as usize));
-                    }
-                }
-            }
-        }
-    }
-}
-
 /// Separation, penetration and collision events between agents over a run.
 #[derive(Clone, Debug, Default)]
 pub struct SeparationTracker {
-    cells: CellList,
+    /// The discs of the state being observed.
+    index: DiscIndex,
     previous: Vec<(u32, u32)>,
     current: Vec<(u32, u32)>,
     min_separation: Option<f32>,
@@ -151,51 +55,38 @@ impl SeparationTracker {
     /// stable identity `ids[k]` (pairs are recognised from state to state by their ids).
     pub fn observe(&mut self, positions: &[Vec2], radii: &[f32], ids: &[u32]) {
         debug_assert!(positions.len() == radii.len() && radii.len() == ids.len());
-        let n = positions.len();
         let r_max = radii.iter().copied().fold(0.0f32, f32::max);
-        // Cells at least as wide as the largest possible overlap distance, so that every
-        // overlapping pair lies in neighbouring cells.
-        self.cells.rebuild(positions, 2.0 * r_max);
-        let cell = self.cells.cell;
-        let max_ring = self.cells.nx.max(self.cells.ny);
+        self.index.rebuild(positions, radii);
         let mut best = self.min_separation.unwrap_or(f32::INFINITY);
         self.current.clear();
-        for i in 0..n {
-            let (p, r) = (positions[i], radii[i]);
-            let (cx, cy) = self.cells.coords(p);
-            let mut ring = 0;
-            loop {
-                let mut ring_best = best;
-                let (current, max_pen) = (&mut self.current, &mut self.max_penetration_ratio);
-                self.cells.for_ring(cx, cy, ring, |items| {
-                    for &j in items {
-                        let j = j as usize;
-                        if j == i {
-                            continue;
-                        }
-                        let sum = r + radii[j];
-                        let sep = p.distance(positions[j]) - sum;
-                        if sep < ring_best {
-                            ring_best = sep;
-                        }
-                        if sep < 0.0 && j > i {
-                            *max_pen = max_pen.max(-sep / sum);
-                            if sep < -COLLISION_TOLERANCE {
-                                current.push((ids[i].min(ids[j]), ids[i].max(ids[j])));
-                            }
-                        }
+        for (i, (&p, &r)) in positions.iter().zip(radii).enumerate() {
+            // The neighbours within a cell or so: every pair that overlaps (counted once,
+            // from its lower column) and most often the smallest separation too.
+            let (current, max_pen) = (&mut self.current, &mut self.max_penetration_ratio);
+            let reach = self.index.cell_side().max(r + r_max);
+            let mut nearest = best;
+            self.index.for_each_within(p, reach, |j, _| {
+                let j = j as usize;
+                if j == i {
+                    return;
+                }
+                let sum = r + radii[j];
+                let sep = p.distance(positions[j]) - sum;
+                nearest = nearest.min(sep);
+                if sep < 0.0 && j > i {
+                    *max_pen = max_pen.max(-sep / sum);
+                    if sep < -COLLISION_TOLERANCE {
+                        current.push((ids[i].min(ids[j]), ids[i].max(ids[j])));
                     }
-                });
-                best = ring_best;
-                // Every point in a ring beyond `ring` is at least `ring · cell` away; stop once
-                // that cannot beat the best separation (overlaps need rings 0 and 1 only).
-                if ring >= 1 && (ring as f32 * cell - 2.0 * r_max >= best || ring >= max_ring) {
-                    break;
                 }
-                if ring >= max_ring {
-                    break;
+            });
+            best = nearest;
+            // Every disc further than `reach` is more than `reach − r − r_max` apart (with a
+            // margin for rounding); only when that could beat the best, look further.
+            if best + r + r_max >= reach * (1.0 - 1e-4) {
+                if let Some((_, gap)) = self.index.nearest_gap_below(p, r, Some(i as u32), best) {
+                    best = gap;
                 }
-                ring += 1;
             }
         }
         if best.is_finite() {

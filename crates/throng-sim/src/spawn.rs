@@ -11,7 +11,7 @@
 use crate::agents::Records;
 use crate::RunError;
 use glam::Vec2;
-use throng_core::World;
+use throng_core::{DiscIndex, ObstacleSet, World};
 use throng_nav::{Goal, Navigator};
 use throng_scene::rng::Rng;
 use throng_scene::{Release, Scene, SpawnerSpec};
@@ -113,6 +113,8 @@ impl Spawners {
         navigator: &mut Navigator,
         records: &mut Records,
     ) -> Result<(), RunError> {
+        // The world's agents and those released so far, indexed on the first release.
+        let mut crowd: Option<DiscIndex> = None;
         for (state, spec) in self.states.iter_mut().zip(specs) {
             let due = match spec.release {
                 Release::Rate(rate) => due(t, spec.start_time, rate, spec.count),
@@ -127,10 +129,12 @@ impl Spawners {
             };
             while state.emitted < due {
                 let radius = spec.params.radius;
+                let crowd =
+                    crowd.get_or_insert_with(|| DiscIndex::build(world.positions(), world.radii()));
                 let mut placed = None;
                 for _ in 0..ATTEMPTS {
                     let p = sample(&spec.region, &mut state.rng);
-                    if is_free(world, p, radius) {
+                    if is_free(world.obstacles(), crowd, p, radius) {
                         placed = Some(p);
                         break;
                     }
@@ -144,6 +148,7 @@ impl Spawners {
                 navigator.set_plan(handle, spec.plan.clone());
                 state.last =
                     Some(records.push_spawned(handle, p, radius, spec.plan.goals.clone(), step));
+                crowd.insert(p, radius);
                 state.emitted += 1;
             }
         }
@@ -151,19 +156,10 @@ impl Spawners {
     }
 }
 
-/// Whether a disc of `radius` at `p` overlaps no agent and no obstacle of `world`.
-fn is_free(world: &World, p: Vec2, radius: f32) -> bool {
-    let obstacles = world.obstacles();
-    if !obstacles.is_empty()
-        && (obstacles.contains_point(p) || obstacles.distance_to_edges_near(p, radius) < radius)
-    {
-        return false;
-    }
-    world
-        .positions()
-        .iter()
-        .zip(world.radii())
-        .all(|(q, r)| p.distance(*q) >= radius + r)
+/// Whether a disc of `radius` at `p` meets no obstacle of `obstacles` and overlaps no
+/// disc of `crowd` (touching is allowed).
+fn is_free(obstacles: &ObstacleSet, crowd: &DiscIndex, p: Vec2, radius: f32) -> bool {
+    !obstacles.disc_overlaps(p, radius) && crowd.overlapping(p, radius, 0.0).is_none()
 }
 
 #[cfg(test)]
@@ -186,6 +182,41 @@ mod tests {
         assert_eq!(relay_due(1.0, 1.0, 0, false), 1);
         assert_eq!(relay_due(5.0, 1.0, 1, false), 1);
         assert_eq!(relay_due(5.0, 1.0, 1, true), 2);
+    }
+
+    #[test]
+    fn free_places_agree_with_every_agent_tried() {
+        let mut rng = Rng::new(9, 0);
+        let mut obstacles = ObstacleSet::new();
+        let wall = [Vec2::new(5.0, -20.0), Vec2::new(5.0, 20.0)];
+        obstacles.add(&wall, throng_core::ObstacleKind::Solid).unwrap();
+        let (mut centers, mut radii) = (Vec::new(), Vec::new());
+        for _ in 0..300 {
+            centers.push(Vec2::new(rng.range(-20.0, 20.0), rng.range(-20.0, 20.0)));
+            radii.push(rng.range(0.2, 0.8));
+        }
+        let mut crowd = DiscIndex::build(&centers[..150], &radii[..150]);
+        for (c, r) in centers[150..].iter().zip(&radii[150..]) {
+            crowd.insert(*c, *r);
+        }
+        let (mut free, mut taken) = (0, 0);
+        for _ in 0..3000 {
+            let p = Vec2::new(rng.range(-21.0, 21.0), rng.range(-21.0, 21.0));
+            let radius = rng.range(0.2, 0.8);
+            let to_wall = throng_core::obstacles::segment_distance_sq(p, wall[0], wall[1]);
+            let plain = to_wall.sqrt() >= radius
+                && centers
+                    .iter()
+                    .zip(&radii)
+                    .all(|(q, r)| p.distance(*q) >= radius + r);
+            assert_eq!(is_free(&obstacles, &crowd, p, radius), plain, "at {p}");
+            if plain {
+                free += 1;
+            } else {
+                taken += 1;
+            }
+        }
+        assert!(free > 100 && taken > 100, "{free} free, {taken} taken");
     }
 
     #[test]
