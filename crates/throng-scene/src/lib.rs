@@ -79,9 +79,11 @@
 //!   - `"random"`: `min`, `max`, `count`: uniformly random in the rectangle from the seed,
 //!     refusing spots that overlap earlier agents (unless `allow_overlap`) or obstacles, with
 //!     at most 1000 tries per agent; goals as for grids.
-//! - `[[obstacles]]`: `vertices = [[x, y], …]` (at least 3, no crossing edges) and
+//! - `[[obstacles]]`: `vertices = [[x, y], …]` (no crossing edges) and
 //!   `kind = "solid"` (default; counter-clockwise, agents outside) or `"boundary"`
-//!   (clockwise, agents inside). The winding is checked, never silently flipped.
+//!   (clockwise, agents inside, at least 3 vertices). The winding is checked, never
+//!   silently flipped. Two vertices make a wall: a solid segment that agents keep off on
+//!   both sides.
 //! - `[[spawners]]`: `region` (a circle or rect goal form), `rate` (agents/s) or
 //!   `relay = true` (one agent at a time, the next once the previous has arrived), `count`,
 //!   `start_time` (s, default 0), `goal`/`goals`, and agent fields.

@@ -35,11 +35,20 @@ pub(crate) fn point(p: Vec2) -> String {
 
 /// Checks a polygon for use as an obstacle of `kind`, in words a scene author can act on.
 pub(crate) fn check_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(), String> {
-    if vertices.len() < 3 {
-        return Err(format!(
-            "an obstacle needs at least 3 vertices, got {}",
-            vertices.len()
-        ));
+    match (kind, vertices.len()) {
+        (ObstacleKind::Boundary, n) if n < 3 => {
+            return Err(format!(
+                "an enclosing boundary needs at least 3 vertices, got {n}: it must enclose \
+                 the agents (two vertices make a wall, which is a solid obstacle)"
+            ))
+        }
+        (ObstacleKind::Solid, n) if n < 2 => {
+            return Err(format!(
+                "an obstacle needs at least 2 vertices (2 make a wall, 3 or more a \
+                 polygon), got {n}"
+            ))
+        }
+        _ => {}
     }
     validate_polygon(vertices, kind).map_err(|e| match e {
         ObstacleError::WrongWinding { expected, got } => {
@@ -237,8 +246,22 @@ mod tests {
             "{m}"
         );
         assert!(check_polygon(&cw, ObstacleKind::Boundary).is_ok());
-        let m = check_polygon(&cw[..2], ObstacleKind::Solid).unwrap_err();
-        assert_eq!(m, "an obstacle needs at least 3 vertices, got 2");
+        assert!(
+            check_polygon(&cw[..2], ObstacleKind::Solid).is_ok(),
+            "a wall"
+        );
+        let m = check_polygon(&cw[..1], ObstacleKind::Solid).unwrap_err();
+        assert!(
+            m.starts_with("an obstacle needs at least 2 vertices"),
+            "{m}"
+        );
+        let m = check_polygon(&cw[..2], ObstacleKind::Boundary).unwrap_err();
+        assert!(
+            m.starts_with("an enclosing boundary needs at least 3 vertices, got 2"),
+            "{m}"
+        );
+        let m = check_polygon(&[cw[0], cw[0]], ObstacleKind::Solid).unwrap_err();
+        assert!(m.contains("repeat"), "a wall of zero length: {m}");
         let bowtie = [
             Vec2::new(0.0, 0.0),
             Vec2::new(2.0, 2.0),
