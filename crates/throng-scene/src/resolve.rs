@@ -518,6 +518,51 @@ fn spawner(
     })
 }
 
+/// The agent kinds of the `[[agents]]` and `[[groups]]` entries, in file order.
+struct Kinds {
+    agents: Vec<Kind>,
+    groups: Vec<Kind>,
+}
+
+/// Checks every entry's agent fields (and each group's shape) and makes its kind.
+fn kinds(
+    r: &mut Resolver<'_, '_>,
+    raw: &RawScene,
+    defaults: AgentFields,
+) -> Result<Kinds, SceneError> {
+    let mut agents = Vec::with_capacity(raw.agents.len());
+    for (i, a) in raw.agents.iter().enumerate() {
+        let path = format!("agents[{i}]");
+        let own = a.agent_fields();
+        r.check_fields(&path, &own, RawAgent::RADIUS_KEY)?;
+        agents.push(r.kind(&path, own, defaults));
+    }
+    let mut groups = Vec::with_capacity(raw.groups.len());
+    for (i, g) in raw.groups.iter().enumerate() {
+        let path = format!("groups[{i}]");
+        let own = g.agent_fields();
+        r.check_fields(&path, &own, RawGroup::RADIUS_KEY)?;
+        groups::check_shape(r, &path, g)?;
+        groups.push(r.kind(&path, own, defaults));
+    }
+    Ok(Kinds { agents, groups })
+}
+
+/// The checker of start positions among the scene's obstacles.
+fn placer(
+    r: &Resolver<'_, '_>,
+    specs: &[ObstacleSpec],
+    max_radius: f32,
+    allow_overlap: bool,
+) -> Result<Placer, SceneError> {
+    let names = (0..specs.len())
+        .map(|i| format!("obstacles[{i}]"))
+        .collect();
+    let set = obstacle_set(specs)
+        .map_err(|(i, e)| r.err(&format!("obstacles[{i}].vertices"), e.to_string()))?;
+    Ok(Placer::new(set, names, max_radius, allow_overlap))
+}
+
 /// Resolves a parsed file into a scene.
 pub(crate) fn resolve(raw: RawScene, src: &Source<'_>, origin: &Path) -> Result<Scene, SceneError> {
     let mut r = Resolver {
@@ -527,41 +572,21 @@ pub(crate) fn resolve(raw: RawScene, src: &Source<'_>, origin: &Path) -> Result<
     let sim = simulation(&r, &raw)?;
     let defaults = defaults(&r, &raw.defaults)?;
     let obstacle_specs = obstacles(&r, &raw)?;
-
     // First every entry's agent kind (values checked), for the largest radius.
-    let mut agent_kinds = Vec::with_capacity(raw.agents.len());
-    for (i, a) in raw.agents.iter().enumerate() {
-        let path = format!("agents[{i}]");
-        let own = a.agent_fields();
-        r.check_fields(&path, &own, RawAgent::RADIUS_KEY)?;
-        agent_kinds.push(r.kind(&path, own, defaults));
-    }
-    let mut group_kinds = Vec::with_capacity(raw.groups.len());
-    for (i, g) in raw.groups.iter().enumerate() {
-        let path = format!("groups[{i}]");
-        let own = g.agent_fields();
-        r.check_fields(&path, &own, RawGroup::RADIUS_KEY)?;
-        groups::check_shape(&r, &path, g)?;
-        group_kinds.push(r.kind(&path, own, defaults));
-    }
-    let max_radius = agent_kinds
+    let kinds = kinds(&mut r, &raw, defaults)?;
+    let max_radius = kinds
+        .agents
         .iter()
-        .chain(&group_kinds)
+        .chain(&kinds.groups)
         .map(|k| k.params.radius)
         .fold(0.0f32, f32::max);
-
-    let obstacle_names = (0..obstacle_specs.len())
-        .map(|i| format!("obstacles[{i}]"))
-        .collect();
-    let obstacle_set = obstacle_set(&obstacle_specs)
-        .map_err(|(i, e)| r.err(&format!("obstacles[{i}].vertices"), e.to_string()))?;
     let mut crowd = Crowd {
-        placer: Placer::new(obstacle_set, obstacle_names, max_radius, sim.allow_overlap),
+        placer: placer(&r, &obstacle_specs, max_radius, sim.allow_overlap)?,
         agents: Vec::new(),
     };
-    agents(&r, &raw, &agent_kinds, &mut crowd)?;
+    agents(&r, &raw, &kinds.agents, &mut crowd)?;
     let mut group_summaries = Vec::with_capacity(raw.groups.len());
-    for (i, (g, kind)) in raw.groups.iter().zip(&group_kinds).enumerate() {
+    for (i, (g, kind)) in raw.groups.iter().zip(&kinds.groups).enumerate() {
         group_summaries.push(groups::expand(&r, &sim, i, g, kind, &mut crowd)?);
     }
     debug_assert_eq!(crowd.placer.len(), crowd.agents.len());

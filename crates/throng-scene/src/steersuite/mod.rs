@@ -96,7 +96,7 @@ use crate::scene::{Scene, Simulation, Stop};
 use crate::validate::{obstacle_set, Placer};
 use agents::{Dropped, Maker};
 use obstacles::{Obstacles, Region};
-use placement::Placement;
+use placement::{Placed, Placement};
 use roxmltree::{Document, Node};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -261,33 +261,30 @@ fn check_usable(r: &Reader<'_>, makers: &[Maker<'_, '_>]) -> XResult<()> {
     }
 }
 
-/// Parses a SteerSuite test case.
-pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
-    let fixed = blank_misplaced_declaration(text);
-    let doc = document(&fixed, origin)?;
-    let r = Reader::new(origin, &fixed);
-    let root = doc.root_element();
-    if root.tag_name().name() != "SteerBenchTestCase" {
-        return Err(r.err(
-            root,
-            "",
-            format!(
-                "not a SteerSuite test case: the root element is <{}>, expected \
-                 <SteerBenchTestCase>",
-                root.tag_name().name()
-            ),
-        ));
+/// Refuses a document whose root is not a SteerSuite test case.
+fn check_root(r: &Reader<'_>, root: Node<'_, '_>) -> XResult<()> {
+    if root.tag_name().name() == "SteerBenchTestCase" {
+        return Ok(());
     }
-    let header = header(&r, root)?;
-    let Elements {
-        mut obstacles,
-        regions,
-        makers,
-        dropped,
-    } = read_elements(&r, root)?;
-    obstacles::place_regions(&r, &regions, header.seed, &mut obstacles)?;
-    check_usable(&r, &makers)?;
+    Err(r.err(
+        root,
+        "",
+        format!(
+            "not a SteerSuite test case: the root element is <{}>, expected \
+             <SteerBenchTestCase>",
+            root.tag_name().name()
+        ),
+    ))
+}
 
+/// Places every maker's agents among the obstacles, each clear of those before it.
+fn place_makers(
+    r: &Reader<'_>,
+    header: &Header,
+    obstacles: &Obstacles,
+    makers: &[Maker<'_, '_>],
+    origin: &Path,
+) -> Result<Placed, SceneError> {
     let max_radius = makers
         .iter()
         .map(|m| m.radius)
@@ -297,7 +294,7 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
         SceneError::new(origin, format!("{name}: {e}"))
     })?;
     let placer = Placer::new(set, obstacles.names.clone(), max_radius, true);
-    let mut placement = Placement::new(&r, placer, header.world, header.seed);
+    let mut placement = Placement::new(r, placer, header.world, header.seed);
     for (index, m) in makers.iter().enumerate() {
         placement.place(index, m)?;
     }
@@ -308,6 +305,26 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
             "the test case is empty: it has no agent, agentRegion or agentEmitter",
         ));
     }
+    Ok(placed)
+}
+
+/// Parses a SteerSuite test case.
+pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
+    let fixed = blank_misplaced_declaration(text);
+    let doc = document(&fixed, origin)?;
+    let r = Reader::new(origin, &fixed);
+    let root = doc.root_element();
+    check_root(&r, root)?;
+    let header = header(&r, root)?;
+    let Elements {
+        mut obstacles,
+        regions,
+        makers,
+        dropped,
+    } = read_elements(&r, root)?;
+    obstacles::place_regions(&r, &regions, header.seed, &mut obstacles)?;
+    check_usable(&r, &makers)?;
+    let placed = place_makers(&r, &header, &obstacles, &makers, origin)?;
     for w in dropped.warnings() {
         r.warn(w);
     }
