@@ -189,7 +189,9 @@ mod tests {
         let mut rng = Rng::new(9, 0);
         let mut obstacles = ObstacleSet::new();
         let wall = [Vec2::new(5.0, -20.0), Vec2::new(5.0, 20.0)];
-        obstacles.add(&wall, throng_core::ObstacleKind::Solid).unwrap();
+        obstacles
+            .add(&wall, throng_core::ObstacleKind::Solid)
+            .unwrap();
         let (mut centers, mut radii) = (Vec::new(), Vec::new());
         for _ in 0..300 {
             centers.push(Vec2::new(rng.range(-20.0, 20.0), rng.range(-20.0, 20.0)));
