@@ -137,7 +137,7 @@ mod world;
 
 pub use error::SceneError;
 pub use scene::{
-    AgentSpec, Avoidance, GroupSummary, ObstacleSpec, Release, Scene, Simulation, SpawnerSpec, Stop,
+    AgentSpec, GroupSummary, ObstacleSpec, Release, Scene, Simulation, SpawnerSpec, Stop,
 };
 pub use throng_core::{AgentParams, ObstacleKind};
 pub use throng_nav::{AgentPlan, Goal, Navigation, OnArrival};

@@ -5,7 +5,7 @@ use crate::error::SceneError;
 use crate::groups;
 use crate::limits::{self, Limit};
 use crate::locate::Source;
-use crate::scene::{AgentSpec, Avoidance, ObstacleSpec, Release, Scene, Simulation, SpawnerSpec};
+use crate::scene::{AgentSpec, ObstacleSpec, Release, Scene, Simulation, SpawnerSpec};
 use crate::schema::{
     AgentFields, GoalDef, RawAgent, RawDefaults, RawGroup, RawScene, RawSpawner, P2,
 };
@@ -48,7 +48,6 @@ pub(crate) struct Kind {
     pub goal_radius: f32,
     pub navigation: Navigation,
     pub on_arrival: OnArrival,
-    pub avoidance: Avoidance,
 }
 
 impl Kind {
@@ -73,11 +72,6 @@ impl Kind {
             goal_radius: f.goal_radius.unwrap_or(radius),
             navigation: f.navigation.unwrap_or_default(),
             on_arrival: f.on_arrival.unwrap_or_default(),
-            avoidance: Avoidance {
-                priority: f.priority.unwrap_or(Avoidance::default().priority),
-                layer: f.layer.unwrap_or(Avoidance::default().layer),
-                avoid_mask: f.avoid_mask.unwrap_or(Avoidance::default().avoid_mask),
-            },
         }
     }
 
@@ -365,7 +359,6 @@ impl Resolver<'_, '_> {
             position: p,
             params: entry.kind.params,
             plan: entry.kind.plan(goals),
-            avoidance: entry.kind.avoidance,
         });
         Ok(())
     }
@@ -514,7 +507,6 @@ fn spawner(
         start_time,
         params: kind.params,
         plan: kind.plan(goals),
-        avoidance: kind.avoidance,
     })
 }
 

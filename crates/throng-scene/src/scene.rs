@@ -83,50 +83,11 @@ pub struct AgentSpec {
     pub id: u32,
     /// Start position, m.
     pub position: Vec2,
-    /// Collision-avoidance parameters (radius m, max_speed m/s, neighbor_dist m,
-    /// time horizons s).
+    /// Every per-agent setting of the step (radius m, max_speed m/s, neighbor_dist m,
+    /// time horizons s, priority, layers and avoid mask), as the world takes them.
     pub params: AgentParams,
     /// Goals and guidance; `plan.pref_speed` is in m/s, `plan.goal_radius` in m.
     pub plan: AgentPlan,
-    /// Priority and avoidance layers.
-    pub avoidance: Avoidance,
-}
-
-/// How much of the avoidance an agent takes on, and whom it avoids (see
-/// [`World::set_priority`](throng_core::World::set_priority) and
-/// [`World::set_layers`](throng_core::World::set_layers)).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Avoidance {
-    /// Avoidance priority (≥ 0): of two agents, the higher takes the smaller share of
-    /// the avoidance (Throng mode). Default 1.
-    pub priority: f32,
-    /// Layers the agent belongs to, a bit set. Default 1.
-    pub layer: u32,
-    /// Layers the agent avoids; agents in none of them are walked through. Default all.
-    pub avoid_mask: u32,
-}
-
-impl Default for Avoidance {
-    fn default() -> Self {
-        Avoidance {
-            priority: 1.0,
-            layer: 1,
-            avoid_mask: u32::MAX,
-        }
-    }
-}
-
-impl Avoidance {
-    /// Gives `agent` of `world` these settings.
-    pub fn apply(
-        &self,
-        world: &mut throng_core::World,
-        agent: throng_core::AgentHandle,
-    ) -> Result<(), throng_core::AgentError> {
-        world.set_priority(agent, self.priority)?;
-        world.set_layers(agent, self.layer, self.avoid_mask)?;
-        Ok(())
-    }
 }
 
 /// One static obstacle.
@@ -152,12 +113,10 @@ pub struct SpawnerSpec {
     pub count: u32,
     /// Simulated time of the first agent, s (≥ 0). Default 0.
     pub start_time: f32,
-    /// Parameters of the agents it adds.
+    /// Every per-agent setting of the agents it adds (priority and layers included).
     pub params: AgentParams,
     /// Plan of the agents it adds.
     pub plan: AgentPlan,
-    /// Priority and avoidance layers of the agents it adds.
-    pub avoidance: Avoidance,
 }
 
 /// When a spawner adds its agents.

@@ -36,7 +36,6 @@ impl Scene {
         for a in &self.agents {
             let handle = world
                 .add_agent_with(a.position, &a.params)
-                .and_then(|h| a.avoidance.apply(&mut world, h).map(|()| h))
                 .map_err(|e| err(format!("agent {}", a.id), e.to_string()))?;
             navigator.set_plan(handle, a.plan.clone());
             handles.push(handle);

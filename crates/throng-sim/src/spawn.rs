@@ -143,7 +143,6 @@ impl Spawners {
                 let Some(p) = placed else { break };
                 let handle = world
                     .add_agent_with(p, &spec.params)
-                    .and_then(|h| spec.avoidance.apply(world, h).map(|()| h))
                     .map_err(RunError::Spawn)?;
                 navigator.set_plan(handle, spec.plan.clone());
                 state.last =

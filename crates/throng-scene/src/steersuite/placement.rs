@@ -17,7 +17,7 @@ use super::{
 use crate::generators::random_point;
 use crate::limits;
 use crate::rng::Rng;
-use crate::scene::{AgentSpec, Avoidance, GroupSummary, Release, SpawnerSpec};
+use crate::scene::{AgentSpec, GroupSummary, Release, SpawnerSpec};
 use crate::validate::{num, point, Placer, MAX_AGENTS};
 use throng_core::glam::Vec2;
 use throng_core::AgentParams;
@@ -140,7 +140,6 @@ impl<'r, 'a> Placement<'r, 'a> {
             position: p,
             params: params(m),
             plan,
-            avoidance: Avoidance::default(),
         });
     }
 
@@ -260,7 +259,6 @@ impl<'r, 'a> Placement<'r, 'a> {
             start_time: 0.0,
             params: params(m),
             plan,
-            avoidance: Avoidance::default(),
         });
         Ok(())
     }
