@@ -69,7 +69,7 @@ pub use grid::{AgentNeighbor, Grid, GridEntry, QueryScratch};
 pub use handle::{AgentHandle, NoSuchAgent};
 pub use math::{abs_sq, det, dot, normalize, scale};
 pub use obstacles::{
-    segment_distance_sq, validate_polygon, ObstacleError, ObstacleKind, ObstacleSet,
+    segment_distance_sq, validate_polygon, DiscContact, ObstacleError, ObstacleKind, ObstacleSet,
     ObstacleVertex, RayHit, Winding,
 };
 pub use params::{limits, AgentParams, ParamError, StepParams};

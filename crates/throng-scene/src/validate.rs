@@ -2,10 +2,13 @@
 //! obstacles, overlapping each other). Numeric ranges are in [`crate::limits`].
 
 use crate::scene::ObstacleSpec;
-use crate::spatial::{Contact, DiscHash, ObstacleIndex};
 use throng_core::glam::Vec2;
-use throng_core::validate_polygon;
-use throng_core::{ObstacleError, ObstacleKind};
+use throng_core::{validate_polygon, DiscContact};
+use throng_core::{DiscIndex, ObstacleError, ObstacleKind, ObstacleSet};
+
+/// Discs closer than this fraction of their radii sum (or of the radius, for an edge) are
+/// taken as merely touching, so that agents placed exactly side by side are accepted.
+pub(crate) const TOUCH: f32 = 1e-5;
 
 /// Most agents a scene may hold at the start (and most a spawner may add): beyond this a
 /// typo such as `count = 4000000000` would exhaust memory instead of giving an error.
@@ -32,11 +35,20 @@ pub(crate) fn point(p: Vec2) -> String {
 
 /// Checks a polygon for use as an obstacle of `kind`, in words a scene author can act on.
 pub(crate) fn check_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(), String> {
-    if vertices.len() < 3 {
-        return Err(format!(
-            "an obstacle needs at least 3 vertices, got {}",
-            vertices.len()
-        ));
+    match (kind, vertices.len()) {
+        (ObstacleKind::Boundary, n) if n < 3 => {
+            return Err(format!(
+                "an enclosing boundary needs at least 3 vertices, got {n}: it must enclose \
+                 the agents (two vertices make a wall, which is a solid obstacle)"
+            ))
+        }
+        (ObstacleKind::Solid, n) if n < 2 => {
+            return Err(format!(
+                "an obstacle needs at least 2 vertices (2 make a wall, 3 or more a \
+                 polygon), got {n}"
+            ))
+        }
+        _ => {}
     }
     validate_polygon(vertices, kind).map_err(|e| match e {
         ObstacleError::WrongWinding { expected, got } => {
@@ -69,6 +81,20 @@ pub(crate) fn check_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(),
     })
 }
 
+/// The obstacles of a scene (each already checked by [`check_polygon`]) in core's index;
+/// on an error, the position of the polygon refused.
+pub(crate) fn obstacle_set(specs: &[ObstacleSpec]) -> Result<ObstacleSet, (usize, ObstacleError)> {
+    let mut set = ObstacleSet::new();
+    set.add_all(specs.iter().map(|o| (o.vertices.as_slice(), o.kind)))?;
+    Ok(set)
+}
+
+/// How a disc of radius `r` at `p` meets `obstacles`, an edge counting only when it is
+/// nearer than `r` by more than the fraction [`TOUCH`] of `r`.
+pub(crate) fn contact(obstacles: &ObstacleSet, p: Vec2, r: f32) -> Option<DiscContact> {
+    obstacles.disc_contact(p, r * (1.0 - TOUCH))
+}
+
 /// What stops an agent from starting where it was put.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Conflict {
@@ -82,9 +108,9 @@ pub(crate) enum Conflict {
 
 /// Start positions accepted so far, and the obstacles they must keep clear of.
 pub(crate) struct Placer {
-    obstacles: ObstacleIndex,
+    obstacles: ObstacleSet,
     obstacle_names: Vec<String>,
-    discs: DiscHash,
+    discs: DiscIndex,
     positions: Vec<(Vec2, f32)>,
     origins: Vec<u32>,
     origin_names: Vec<String>,
@@ -93,18 +119,18 @@ pub(crate) struct Placer {
 }
 
 impl Placer {
-    /// A placer for agents of radius at most `max_radius` (m) among `obstacles`, named in
-    /// messages by `obstacle_names`.
+    /// A placer for agents of radius at most `max_radius` (m) among `obstacles` (see
+    /// [`obstacle_set`]), named in messages by `obstacle_names`.
     pub fn new(
-        obstacles: &[ObstacleSpec],
+        obstacles: ObstacleSet,
         obstacle_names: Vec<String>,
         max_radius: f32,
         allow_overlap: bool,
     ) -> Self {
         Placer {
-            obstacles: ObstacleIndex::new(obstacles, 2.0 * max_radius),
+            obstacles,
             obstacle_names,
-            discs: DiscHash::new(max_radius),
+            discs: DiscIndex::with_cell(2.0 * max_radius.max(1e-3)),
             positions: Vec::new(),
             origins: Vec::new(),
             origin_names: Vec::new(),
@@ -125,9 +151,11 @@ impl Placer {
 
     /// As [`Placer::conflict`], with overlaps allowed or not as asked.
     pub fn conflict_with(&self, p: Vec2, r: f32, allow_overlap: bool) -> Option<Conflict> {
-        match self.obstacles.contact(p, r) {
-            Some(Contact::Inside { obstacle }) => return Some(Conflict::InsideObstacle(obstacle)),
-            Some(Contact::Overlap { obstacle, distance }) if !allow_overlap => {
+        match contact(&self.obstacles, p, r) {
+            Some(DiscContact::Inside { obstacle }) => {
+                return Some(Conflict::InsideObstacle(obstacle))
+            }
+            Some(DiscContact::Overlap { obstacle, distance }) if !allow_overlap => {
                 return Some(Conflict::ObstacleOverlap(obstacle, distance))
             }
             _ => {}
@@ -136,13 +164,13 @@ impl Placer {
             return None;
         }
         self.discs
-            .overlapping(p, r)
+            .overlapping(p, r, TOUCH)
             .map(|(id, d)| Conflict::Agent(id, d))
     }
 
     /// Whether a disc at `p` of radius `r` is clear of every obstacle (agents aside).
     pub fn clear_of_obstacles(&self, p: Vec2, r: f32) -> bool {
-        self.obstacles.contact(p, r).is_none()
+        contact(&self.obstacles, p, r).is_none()
     }
 
     /// Accepts a disc; its id is the number accepted before it.
@@ -218,8 +246,22 @@ mod tests {
             "{m}"
         );
         assert!(check_polygon(&cw, ObstacleKind::Boundary).is_ok());
-        let m = check_polygon(&cw[..2], ObstacleKind::Solid).unwrap_err();
-        assert_eq!(m, "an obstacle needs at least 3 vertices, got 2");
+        assert!(
+            check_polygon(&cw[..2], ObstacleKind::Solid).is_ok(),
+            "a wall"
+        );
+        let m = check_polygon(&cw[..1], ObstacleKind::Solid).unwrap_err();
+        assert!(
+            m.starts_with("an obstacle needs at least 2 vertices"),
+            "{m}"
+        );
+        let m = check_polygon(&cw[..2], ObstacleKind::Boundary).unwrap_err();
+        assert!(
+            m.starts_with("an enclosing boundary needs at least 3 vertices, got 2"),
+            "{m}"
+        );
+        let m = check_polygon(&[cw[0], cw[0]], ObstacleKind::Solid).unwrap_err();
+        assert!(m.contains("repeat"), "a wall of zero length: {m}");
         let bowtie = [
             Vec2::new(0.0, 0.0),
             Vec2::new(2.0, 2.0),
@@ -242,12 +284,8 @@ mod tests {
             ],
             kind: ObstacleKind::Solid,
         };
-        let mut p = Placer::new(
-            std::slice::from_ref(&block),
-            vec!["obstacles[0]".into()],
-            0.5,
-            false,
-        );
+        let set = obstacle_set(std::slice::from_ref(&block)).unwrap();
+        let mut p = Placer::new(set.clone(), vec!["obstacles[0]".into()], 0.5, false);
         p.begin("agents[0]".into());
         assert_eq!(p.conflict(Vec2::new(-2.0, 0.0), 0.5), None);
         p.add(Vec2::new(-2.0, 0.0), 0.5);
@@ -262,7 +300,7 @@ mod tests {
             p.conflict(Vec2::new(1.0, 1.0), 0.5),
             Some(Conflict::InsideObstacle(0))
         );
-        let mut lax = Placer::new(&[block], vec!["obstacles[0]".into()], 0.5, true);
+        let mut lax = Placer::new(set, vec!["obstacles[0]".into()], 0.5, true);
         lax.add(Vec2::new(-2.0, 0.0), 0.5);
         assert_eq!(lax.conflict(Vec2::new(-2.5, 0.0), 0.5), None);
         assert_eq!(lax.conflict(Vec2::new(2.2, 1.0), 0.5), None);

@@ -481,10 +481,10 @@ priority = 0.5
 layer = 2
 avoid_mask = 3
 "#);
-    assert_eq!(scene.agents[0].avoidance.priority, 2.0);
-    assert_eq!(scene.agents[0].avoidance.layer, 1);
-    assert_eq!(scene.agents[0].avoidance.avoid_mask, u32::MAX);
-    assert_eq!(scene.agents[1].avoidance.priority, 0.5);
+    assert_eq!(scene.agents[0].params.priority, 2.0);
+    assert_eq!(scene.agents[0].params.layer, 1);
+    assert_eq!(scene.agents[0].params.avoid_mask, u32::MAX);
+    assert_eq!(scene.agents[1].params.priority, 0.5);
     let (world, handles, _) = scene.build_world().unwrap();
     assert_eq!(world.priority(handles[0]).unwrap(), 2.0);
     assert_eq!(world.priority(handles[1]).unwrap(), 0.5);

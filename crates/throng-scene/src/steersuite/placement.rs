@@ -8,7 +8,7 @@
 //! [`RANDOM_TARGET_CLEARANCE`], that far from every obstacle.
 
 use super::agents::{GoalSpec, Maker, MakerKind};
-use super::obstacles::{shrink, Obstacles};
+use super::obstacles::shrink;
 use super::xml::{Reader, XResult};
 use super::{
     EMITTER_COUNT, GOAL_RADIUS_FACTOR, MAX_NEIGHBORS, MAX_SPEED_FACTOR, NEIGHBOR_DIST,
@@ -17,7 +17,7 @@ use super::{
 use crate::generators::random_point;
 use crate::limits;
 use crate::rng::Rng;
-use crate::scene::{AgentSpec, Avoidance, GroupSummary, Release, SpawnerSpec};
+use crate::scene::{AgentSpec, GroupSummary, Release, SpawnerSpec};
 use crate::validate::{num, point, Placer, MAX_AGENTS};
 use throng_core::glam::Vec2;
 use throng_core::AgentParams;
@@ -59,17 +59,11 @@ fn params(m: &Maker<'_, '_>) -> AgentParams {
 }
 
 impl<'r, 'a> Placement<'r, 'a> {
-    /// A placement among `obstacles` for agents of radius at most `max_radius` (m).
-    pub fn new(
-        r: &'r Reader<'a>,
-        obstacles: &Obstacles,
-        max_radius: f32,
-        world: Option<(Vec2, Vec2)>,
-        seed: u64,
-    ) -> Self {
+    /// A placement checked by `placer` (the obstacles, overlaps allowed).
+    pub fn new(r: &'r Reader<'a>, placer: Placer, world: Option<(Vec2, Vec2)>, seed: u64) -> Self {
         Placement {
             r,
-            placer: Placer::new(&obstacles.specs, obstacles.names.clone(), max_radius, true),
+            placer,
             world,
             seed,
             out: Placed::default(),
@@ -146,7 +140,6 @@ impl<'r, 'a> Placement<'r, 'a> {
             position: p,
             params: params(m),
             plan,
-            avoidance: Avoidance::default(),
         });
     }
 
@@ -266,7 +259,6 @@ impl<'r, 'a> Placement<'r, 'a> {
             start_time: 0.0,
             params: params(m),
             plan,
-            avoidance: Avoidance::default(),
         });
         Ok(())
     }
