@@ -12,6 +12,7 @@ fn corpus() -> PathBuf {
 const FILE_LEVEL: &[&str] = &[
     "the scene is empty",
     "cannot read the scene file",
+    "not a regular file",
     "cannot tell the scene format",
 ];
 
