@@ -37,6 +37,7 @@ fn circle_bits(threads: usize, steps: usize, rvo2_compatible: bool) -> Vec<u32> 
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn circle_is_bitwise_identical_on_1_2_and_4_threads_and_across_runs() {
     for rvo2 in [true, false] {
         let steps = 600;
@@ -130,6 +131,7 @@ fn crossing_blocks(add_and_remove_first: bool, rvo2_compatible: bool, steps: usi
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn results_do_not_depend_on_agents_added_and_removed_before() {
     for rvo2 in [true, false] {
         let plain = crossing_blocks(false, rvo2, 300);

@@ -22,6 +22,7 @@ fn max_penetration_ratio(world: &World) -> f32 {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn circle_in_throng_mode_arrives_in_rvo2_time_with_tiny_penetration() {
     let r = reference("circle");
     let mut scene = circle_scene(&r.steps[&0]);

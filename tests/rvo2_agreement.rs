@@ -42,6 +42,7 @@ fn circle_and_blocks_match_rvo2_bit_for_bit_through_step_300() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn circle_arrives_within_20_percent_of_rvo2_step_count() {
     let r = reference("circle");
     let rvo2_steps = fact(&r, "steps_to_arrival").expect("reference has an arrival step");

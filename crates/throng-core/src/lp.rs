@@ -542,6 +542,7 @@ mod properties {
         #![proptest_config(ProptestConfig::with_cases(20000))]
 
         #[test]
+        #[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
         fn the_solver_never_fails_and_keeps_feasible_obstacle_lines(
             obstacle in prop::collection::vec(raw_line(), 0..8),
             agent in prop::collection::vec(raw_line(), 0..16),

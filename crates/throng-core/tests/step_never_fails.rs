@@ -109,6 +109,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(160))]
 
     #[test]
+    #[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
     fn random_worlds_step_without_panics_or_non_finite_state(
         agents in prop::collection::vec(agent(), 1..40),
         obstacles in prop::collection::vec(obstacle(), 0..6),

@@ -21,6 +21,7 @@ fn run(
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn where_the_minimum_frontier_rule_says_done_at_the_start_the_run_goes_on() {
     for strategy in ["nearest", "explore_lite"] {
         let mut config = ExploreConfig {
@@ -66,6 +67,7 @@ fn the_step_limit_stops_a_run_that_says_it_is_not_done() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn every_reachable_cell_can_be_known() {
     let mut config = ExploreConfig::default();
     config.completion.target = 1.0;
@@ -105,6 +107,7 @@ fn a_sealed_room_is_not_counted_against_the_run() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn a_robot_that_never_moves_from_the_only_door_ends_the_run_short_and_it_says_so() {
     // Robot 1 stands in the door of the first lower room and never moves; robot 0 cannot
     // get past it, and with a 1.5 m lidar neither sees the whole room.

@@ -54,6 +54,7 @@ fn run_on(threads: usize, seed: u64) -> (Vec<u64>, throng_explore::Summary) {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn the_same_run_on_1_2_and_16_threads_is_bitwise_the_same() {
     let (reference, summary) = run_on(1, 3);
     assert!(summary.complete);
@@ -66,6 +67,7 @@ fn the_same_run_on_1_2_and_16_threads_is_bitwise_the_same() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn a_seed_takes_effect_and_only_through_its_streams() {
     let (a, _) = run_on(2, 3);
     let (b, _) = run_on(2, 4);

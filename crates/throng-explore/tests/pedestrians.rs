@@ -32,6 +32,7 @@ fn worst_ghosts(r: &ExploreResult) -> usize {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn tracked_pedestrians_leave_no_ghost_walls() {
     for people in [6, 12] {
         for strategy in STRATEGIES {
@@ -50,6 +51,7 @@ fn tracked_pedestrians_leave_no_ghost_walls() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn untracked_pedestrians_are_burnt_in_until_beams_clear_them() {
     for strategy in STRATEGIES {
         for robots in [1, 3] {
@@ -68,6 +70,7 @@ fn untracked_pedestrians_are_burnt_in_until_beams_clear_them() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn a_person_standing_still_is_a_wall_only_without_tracking() {
     let mut world = lobby(0);
     let at = Vec2::new(7.0, 3.8);

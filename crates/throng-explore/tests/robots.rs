@@ -9,6 +9,7 @@ use throng_robot::planner::Idle;
 use throng_robot::{Holonomic, Model, Pose, Unicycle};
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn unicycles_and_holonomic_robots_explore_too() {
     let models = [
         Model::Unicycle(Unicycle::default()),

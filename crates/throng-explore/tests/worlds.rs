@@ -71,26 +71,31 @@ fn explore(world: &str) {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn the_office_is_explored() {
     explore("office");
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn the_loop_is_explored() {
     explore("loop");
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn the_long_corridor_is_explored() {
     explore("corridor");
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn the_cluttered_hall_is_explored() {
     explore("cluttered_hall");
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn the_lobby_is_explored_among_pedestrians() {
     explore("lobby");
 }

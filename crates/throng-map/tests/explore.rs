@@ -273,16 +273,19 @@ fn check(scene: fn() -> Scene, name: &str) {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn rooms_and_a_corridor_are_explored_by_every_strategy() {
     check(rooms, "rooms");
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn a_loop_is_explored_by_every_strategy() {
     check(ring, "loop");
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn a_long_corridor_into_a_hall_is_explored_by_every_strategy() {
     check(corridor, "corridor");
 }
@@ -296,6 +299,7 @@ fn hungarian_and_independent_teams_finish_too() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn exploration_is_deterministic() {
     let a = run(&ring(), "info_gain", 3, Coordination::default());
     let b = run(&ring(), "info_gain", 3, Coordination::default());

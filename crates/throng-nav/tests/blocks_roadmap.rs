@@ -8,6 +8,7 @@ mod common;
 use throng_nav::{AgentPlan, NavEvents, Navigation, Navigator};
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn blocks_with_roadmap_all_arrive_and_none_enters_a_block() {
     let (mut world, agents) = common::blocks();
     let mut nav = Navigator::new();

@@ -9,6 +9,7 @@ use std::time::Instant;
 use throng_nav::{AgentPlan, Goal, NavEvents, Navigation, Navigator, OnArrival};
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn five_hundred_leave_through_a_two_metre_door() {
     let (mut world, agents) = common::evacuation();
     let (min, max) = common::exit_region();

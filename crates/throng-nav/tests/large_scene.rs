@@ -25,6 +25,7 @@ fn pillars(n: usize) -> ObstacleSet {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn four_hundred_pillars_route_sanely() {
     let set = pillars(20);
     let map = Roadmap::build(&set, 0.3, 0.1);

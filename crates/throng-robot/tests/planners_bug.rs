@@ -69,6 +69,7 @@ fn bug1_circles_each_obstacle_and_stays_within_its_bound() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn an_enclosed_goal_is_unreachable() {
     // The goal inside a closed box.
     let walls = vec![

@@ -109,6 +109,7 @@ fn a_seed_takes_effect_and_an_episode_is_its_seed_and_index() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn the_table_is_the_same_on_one_and_two_threads() {
     let setting = Setting {
         episodes: 24,

@@ -30,6 +30,7 @@ fn it_reaches_the_goal_through_posts() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn every_chosen_arc_is_admissible_and_in_the_window() {
     let set = obstacles(&[
         rect(-0.4, -0.4, 0.4, 0.4),
@@ -97,6 +98,7 @@ fn every_chosen_arc_is_admissible_and_in_the_window() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn the_stuck_case_is_escaped() {
     // Facing a wall, the goal straight behind it: no heading error to gain by turning, every
     // forward arc blocked, so the best velocity is (0, 0).

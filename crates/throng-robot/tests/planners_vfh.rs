@@ -44,6 +44,7 @@ fn both_reach_the_goal_among_posts() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn vfh_cannot_pass_a_narrow_passage_that_vfh_plus_passes() {
     // A passage 0.9 m wide and 3 m long (0.15 m to spare on each side of the robot),
     // approached obliquely.

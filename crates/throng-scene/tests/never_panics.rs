@@ -108,6 +108,7 @@ fn exercise(name: &str, text: &str, format: Format) -> usize {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn corrupted_scenes_never_panic() {
     let mut runs = 0;
     runs += exercise("scene.toml", TOML, Format::Toml);

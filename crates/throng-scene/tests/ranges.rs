@@ -149,6 +149,7 @@ fn check_loaded(scene: &Scene, what: &str) {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn every_field_is_refused_as_written_or_loads_in_range() {
     let mut refused = 0;
     for field in FIELDS {

@@ -346,6 +346,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
     fn closed_form_and_marching_agree_on_arcs() {
         let mut g = crate::rng::KeyedRng::new(5, 9, 0, 0);
         let step = 1e-4;
@@ -388,6 +389,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
     fn arc_distance_matches_sampling() {
         let mut g = crate::rng::KeyedRng::new(6, 9, 0, 0);
         for _ in 0..300 {
