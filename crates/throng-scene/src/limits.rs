@@ -23,6 +23,9 @@ pub const MAX_RADIUS: f32 = *core::RADIUS.end();
 pub const MAX_SPEED: f32 = *core::SPEED.end();
 /// Most steps a run may be given (`max_steps`).
 pub const MAX_STEPS: u64 = 1_000_000_000;
+
+/// Most memory navigation may be given for its roadmaps and flow fields, MiB (1 TiB).
+pub const MAX_NAV_MEMORY_MIB: u64 = 1 << 20;
 /// Most neighbours an agent may avoid (`max_neighbors`).
 pub const MAX_NEIGHBORS: u32 = *core::MAX_NEIGHBORS.end();
 /// Largest spawner rate, agents/s (greater than 0).

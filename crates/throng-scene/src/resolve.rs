@@ -379,9 +379,20 @@ fn simulation(r: &Resolver<'_, '_>, raw: &RawScene) -> Result<Simulation, SceneE
             format!("must be at most {}, got {max_steps}", limits::MAX_STEPS),
         ));
     }
+    let nav_memory_mib = s.nav_memory_mib.unwrap_or(d.nav_memory_mib);
+    if !(1..=limits::MAX_NAV_MEMORY_MIB).contains(&nav_memory_mib) {
+        return Err(r.err(
+            "simulation.nav_memory_mib",
+            format!(
+                "must be from 1 to {} (MiB), got {nav_memory_mib}",
+                limits::MAX_NAV_MEMORY_MIB
+            ),
+        ));
+    }
     Ok(Simulation {
         time_step,
         max_steps,
+        nav_memory_mib,
         stop: s.stop.unwrap_or(d.stop),
         seed: s.seed.unwrap_or(d.seed),
         allow_overlap: s.allow_overlap.unwrap_or(d.allow_overlap),

@@ -49,6 +49,11 @@ pub struct Simulation {
     /// bias, overlap separation, priorities) off: see `StepParams::rvo2_compatible` in
     /// throng-core. Default false.
     pub rvo2_compatible: bool,
+    /// Most memory navigation may hold in roadmaps and flow fields, MiB (`nav_memory_mib`,
+    /// 1 to 1 048 576). Default 1024. Fields beyond it are dropped least recently used
+    /// first, and flow-field agents whose field does not fit follow the roadmap instead
+    /// (see `NavConfig::memory_budget` in throng-nav).
+    pub nav_memory_mib: u64,
 }
 
 impl Default for Simulation {
@@ -60,6 +65,7 @@ impl Default for Simulation {
             seed: 0,
             allow_overlap: false,
             rvo2_compatible: false,
+            nav_memory_mib: 1024,
         }
     }
 }

@@ -239,6 +239,7 @@ pub(crate) struct RawSimulation {
     pub seed: Option<u64>,
     pub allow_overlap: Option<bool>,
     pub rvo2_compatible: Option<bool>,
+    pub nav_memory_mib: Option<u64>,
 }
 
 with_agent_fields! { radius;

@@ -5,7 +5,7 @@ use crate::scene::{Scene, Stop};
 use crate::validate::num;
 use throng_core::glam::Vec2;
 use throng_core::{AgentHandle, ObstacleKind, StepParams, World};
-use throng_nav::{Goal, Navigator};
+use throng_nav::{Goal, NavConfig, Navigator};
 
 impl Scene {
     /// A world stepping by `simulation.time_step` (in RVO2-compatible mode when
@@ -32,7 +32,11 @@ impl Scene {
             )
             .map_err(|(i, e)| err(format!("obstacles[{i}]"), e.to_string()))?;
         let mut handles = Vec::with_capacity(self.agents.len());
-        let mut navigator = Navigator::new();
+        let mut navigator = Navigator::with_config(NavConfig {
+            memory_budget: usize::try_from(self.simulation.nav_memory_mib << 20)
+                .unwrap_or(usize::MAX),
+            ..NavConfig::default()
+        });
         for a in &self.agents {
             let handle = world
                 .add_agent_with(a.position, &a.params)

@@ -337,7 +337,7 @@ pub(crate) fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
             stop: Stop::AllArrived,
             seed: header.seed,
             allow_overlap: true,
-            rvo2_compatible: false,
+            ..Simulation::default()
         },
         agents: placed.agents,
         obstacles: obstacles.specs,
