@@ -2,7 +2,8 @@
 //! A SteerSuite test case as big as its `scenarioSpace` (a 200 m × 200 m world, 5 000
 //! random boxes, 5 000 random agents with three random targets each), and the same in
 //! Throng's TOML (a 5 000-obstacle file and a random group of 5 000 agents), and a lattice
-//! of 40 000 touching agents, and one polygon of 100 000 vertices.
+//! of 40 000 touching agents, one polygon of 100 000 vertices, a SteerSuite case listing
+//! 10 000 agents one by one, 20 000 small boxes, and a SteerSuite region of a million boxes.
 //!
 //! `cargo bench -p throng-scene --bench load`
 
@@ -65,6 +66,53 @@ fn toml_scene(obstacles: u32, agents: u32) -> String {
     text
 }
 
+/// A SteerSuite case listing `n` agents one by one (each its own `<agent>` element).
+fn steersuite_agents(n: u32) -> String {
+    let mut text = String::from(
+        r#"<SteerBenchTestCase xmlns="http://www.magix.ucla.edu/steerbench">
+  <header> <version>1.0</version> <name>agents</name>
+    <worldBounds> <xmin>-1000</xmin> <xmax>1000</xmax> <ymin>0</ymin> <ymax>0</ymax>
+      <zmin>-1000</zmin> <zmax>1000</zmax> </worldBounds> </header>
+"#,
+    );
+    for k in 0..n {
+        let (x, z) = (-900 + (k % 100) as i32 * 18, -900 + (k / 100) as i32 * 18);
+        text += &format!(
+            "  <agent> <name>a{k}</name> <initialConditions> <radius>0.5</radius>\
+             <position> <x>{x}</x> <y>0</y> <z>{z}</z> </position>\
+             <direction> <x>1</x> <y>0</y> <z>0</z> </direction> <speed>0</speed>\
+             </initialConditions> <goalSequence> <seekStaticTarget> <targetLocation>\
+             <x>{}</x> <y>0</y> <z>{z}</z> </targetLocation> <desiredSpeed>1.3</desiredSpeed>\
+             <timeDuration>1000</timeDuration> </seekStaticTarget> </goalSequence> </agent>\n",
+            x + 5
+        );
+    }
+    text + "</SteerBenchTestCase>\n"
+}
+
+/// A SteerSuite case with one `obstacleRegion` of `boxes` boxes of side 0.5 m over a 2 km
+/// square, and one agent.
+fn steersuite_region(boxes: u32) -> String {
+    format!(
+        r#"<SteerBenchTestCase xmlns="http://www.magix.ucla.edu/steerbench">
+  <header> <version>1.0</version> <name>region</name>
+    <worldBounds> <xmin>-1000</xmin> <xmax>1000</xmax> <ymin>0</ymin> <ymax>0</ymax>
+      <zmin>-1000</zmin> <zmax>1000</zmax> </worldBounds> </header>
+  <obstacleRegion> <numObstacles>{boxes}</numObstacles>
+    <regionBounds> <xmin>-1000</xmin> <xmax>1000</xmax> <ymin>0</ymin> <ymax>0</ymax>
+      <zmin>-1000</zmin> <zmax>1000</zmax> </regionBounds> <obstacleSize>0.5</obstacleSize>
+  </obstacleRegion>
+  <agent> <name>a</name> <initialConditions> <radius>0.5</radius>
+    <position> <x>0</x> <y>0</y> <z>0</z> </position>
+    <direction> <x>1</x> <y>0</y> <z>0</z> </direction> <speed>0</speed> </initialConditions>
+    <goalSequence> <seekStaticTarget> <targetLocation> <x>5</x> <y>0</y> <z>0</z>
+      </targetLocation> <desiredSpeed>1.3</desiredSpeed> </seekStaticTarget> </goalSequence>
+  </agent>
+</SteerBenchTestCase>
+"#
+    )
+}
+
 fn bench_load(c: &mut Criterion) {
     let mut group = c.benchmark_group("load");
     group
@@ -110,7 +158,45 @@ fn bench_load(c: &mut Criterion) {
             parse_str(black_box(&polygon), Format::Toml, Path::new("ring.toml")).expect("it loads")
         })
     });
+    let agents = steersuite_agents(10_000);
+    group.throughput(Throughput::Elements(10_000));
+    group.bench_function("steersuite_10000_agents", |b| {
+        b.iter(|| {
+            parse_str(
+                black_box(&agents),
+                Format::SteerSuiteXml,
+                Path::new("agents.xml"),
+            )
+            .expect("it loads")
+        })
+    });
+    let boxes = toml_scene(20_000, 1);
+    group.throughput(Throughput::Elements(20_000));
+    group.bench_function("toml_20000_obstacles", |b| {
+        b.iter(|| {
+            parse_str(black_box(&boxes), Format::Toml, Path::new("boxes.toml")).expect("it loads")
+        })
+    });
     group.finish();
+
+    // A million boxes take seconds an iteration: a few samples, reported on their own.
+    let mut slow = c.benchmark_group("load_slow");
+    slow.sample_size(10)
+        .warm_up_time(Duration::from_millis(1))
+        .measurement_time(Duration::from_secs(1));
+    let region = steersuite_region(1_000_000);
+    slow.throughput(Throughput::Elements(1_000_000));
+    slow.bench_function("steersuite_region_1000000_boxes", |b| {
+        b.iter(|| {
+            parse_str(
+                black_box(&region),
+                Format::SteerSuiteXml,
+                Path::new("region.xml"),
+            )
+            .expect("it loads")
+        })
+    });
+    slow.finish();
 }
 
 criterion_group!(benches, bench_load);
