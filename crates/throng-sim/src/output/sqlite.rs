@@ -23,9 +23,9 @@
 
 use super::geometry::{self, Bounds};
 use super::{FrameAgent, FrameSink};
-use crate::atomic::{temp_path, TempGuard};
+use crate::atomic::{create_temp, TempGuard};
 use glam::Vec2;
-use rusqlite::{params, Connection};
+use rusqlite::{params, Connection, OpenFlags};
 use std::collections::HashMap;
 use std::io;
 use std::path::{Path, PathBuf};
@@ -69,10 +69,16 @@ impl SqliteSink {
     /// every `record_every`-th step.
     pub fn create(dir: &Path, time_step: f32, record_every: u64) -> io::Result<Self> {
         let dest = dir.join("trajectories.sqlite");
-        let tmp = temp_path(&dest);
-        let _ = std::fs::remove_file(&tmp);
+        // Created empty (an empty file is an empty database) with `create_new`, so that
+        // SQLite never opens a file someone else put there.
+        let (file, tmp) = create_temp(&dest)?;
+        drop(file);
         let guard = TempGuard::new(tmp);
-        let conn = Connection::open(guard.path()).map_err(db_error)?;
+        let conn = Connection::open_with_flags(
+            guard.path(),
+            OpenFlags::SQLITE_OPEN_READ_WRITE | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+        )
+        .map_err(db_error)?;
         // The file only becomes visible by the final rename, so the journal would protect
         // nothing: turn it off for speed.
         conn.execute_batch("PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF;")
