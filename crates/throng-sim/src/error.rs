@@ -27,6 +27,13 @@ pub enum RunError {
         /// The value, m or m/s.
         value: Vec2,
     },
+    /// The run's cancellation hook asked it to stop ([`crate::Simulation::cancel_when`]): it
+    /// stopped between two steps, deleted its unfinished files and left its output folder as
+    /// it was.
+    Cancelled {
+        /// The state the run had reached (world steps taken).
+        step: u64,
+    },
     /// An earlier error ended the run; it cannot go on.
     Halted,
 }
@@ -48,6 +55,10 @@ impl fmt::Display for RunError {
                 "agent {id} has a {quantity} that is not a finite number, [{}, {}], at step \
                  {step}",
                 value.x, value.y
+            ),
+            RunError::Cancelled { step } => write!(
+                f,
+                "the run was cancelled at step {step}; no output was written"
             ),
             RunError::Halted => f.write_str("the run was ended by an earlier error"),
         }

@@ -20,11 +20,13 @@
 //!
 //! With [`Simulation::record_to`] the run also writes its files into a directory
 //! (`trajectories.csv`, and on request JuPedSim's SQLite trajectories, an SVG picture and a
-//! viewer page; `summary.json` last); with [`Simulation::step`] it goes one step at a time.
+//! viewer page; `summary.json` last), published as one set when the run stops; with
+//! [`Simulation::step`] it goes one step at a time, and [`Simulation::cancel_when`] stops it
+//! between two steps, leaving the folder as it was.
 //!
 //! Modules: [`simulation`] (the run loop), [`spawn`] (spawners), [`stop`] (when a run
-//! stops), [`metrics`] (what a run measures), [`output`] (the files), [`atomic`]
-//! (write-then-rename), and [`bench_scenes`] (the two standard benchmark worlds, shared by
+//! stops), [`metrics`] (what a run measures), [`output`] (the files, published as a
+//! set, and their estimated size), [`atomic`] (write-then-rename), and [`bench_scenes`] (the two standard benchmark worlds, shared by
 //! the criterion benchmarks and `throng bench` so that both measure exactly the same thing).
 
 #![warn(missing_docs)]
@@ -41,6 +43,7 @@ pub mod stop;
 
 pub use agents::AgentRecord;
 pub use error::RunError;
+pub use output::publish::OutputError;
 pub use output::summary::Summary;
 pub use output::{FrameAgent, FrameSink, OutputOptions};
 pub use simulation::{Progress, RunOptions, Simulation};

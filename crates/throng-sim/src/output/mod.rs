@@ -1,11 +1,17 @@
-//! The files a run writes into its output directory, each whole or not at all
-//! ([`crate::atomic`]): `trajectories.csv` always, `trajectories.sqlite` with `--sqlite`,
-//! `trajectories.svg` with `--svg`, `viewer.html` and `view.json` with `--html`, and
-//! `summary.json` last, once everything else is in place.
+//! The files a run writes into its output directory: `trajectories.csv` always,
+//! `trajectories.sqlite` with `--sqlite`, `trajectories.svg` with `--svg`, `viewer.html` and
+//! `view.json` with `--html`, and `summary.json` last.
+//!
+//! They are published as one set ([`publish`]): written into a fresh staging folder beside
+//! the output folder and swapped in for it once the run has stopped, so that a folder never
+//! holds files from two runs, and a run that fails or is cancelled leaves the folder as it
+//! was. [`estimate`] says beforehand how much a run will write.
 
 pub mod csv;
+pub mod estimate;
 pub mod geometry;
 pub mod html;
+pub mod publish;
 pub mod sqlite;
 pub mod summary;
 pub mod svg;
@@ -14,6 +20,7 @@ use crate::agents::AgentRecord;
 use crate::Summary;
 use geometry::Bounds;
 use glam::Vec2;
+use publish::{OutputError, Staging};
 use std::io;
 use std::path::{Path, PathBuf};
 use throng_core::{ObstacleKind, World};
@@ -68,14 +75,15 @@ pub struct OutputOptions {
     pub html: bool,
 }
 
-/// Every sink of a run, fed the same frames.
+/// Every sink of a run, fed the same frames, writing into the run's staging folder.
 #[derive(Debug)]
 pub struct Recorder {
-    dir: PathBuf,
     csv: csv::CsvSink,
     sqlite: Option<sqlite::SqliteSink>,
     svg: Option<svg::SvgSink>,
     html: Option<html::HtmlSink>,
+    /// Last, so that it is dropped after the sinks have closed their files.
+    staging: Staging,
 }
 
 /// The obstacles of a world as (kind, vertices as given).
@@ -117,25 +125,31 @@ pub fn scene_bounds(scene: &Scene) -> Bounds {
 }
 
 impl Recorder {
-    /// Starts the files of a run of `scene` in `dir` (which must exist).
+    /// Starts the files of a run of `scene` that will be published into `dest` (see
+    /// [`publish`]: the folder and its parents are created if missing).
     ///
     /// # Errors
     ///
-    /// A file cannot be created in `dir`.
+    /// The folder cannot be used ([`OutputError`]), or a file cannot be created.
     pub fn create(
-        dir: &Path,
+        dest: &Path,
         scene: &Scene,
         world: &World,
         record_every: u64,
         options: OutputOptions,
-    ) -> io::Result<Self> {
-        let csv = csv::CsvSink::create(dir)?;
+    ) -> Result<Self, OutputError> {
+        let staging = Staging::create(dest)?;
+        let create = |source| OutputError::Create {
+            dir: dest.to_path_buf(),
+            source,
+        };
+        let dir = staging.path();
+        let csv = csv::CsvSink::create(dir).map_err(create)?;
         let sqlite = if options.sqlite {
-            Some(sqlite::SqliteSink::create(
-                dir,
-                scene.simulation.time_step,
-                record_every,
-            )?)
+            Some(
+                sqlite::SqliteSink::create(dir, scene.simulation.time_step, record_every)
+                    .map_err(create)?,
+            )
         } else {
             None
         };
@@ -147,38 +161,52 @@ impl Recorder {
             svg::SvgSink::new(extent)
         });
         Ok(Recorder {
-            dir: dir.to_path_buf(),
             csv,
             sqlite,
             svg,
             html: options.html.then(html::HtmlSink::new),
+            staging,
         })
     }
 
-    /// Puts every file in place, `summary.json` last; returns their paths in that order.
+    /// Completes every file in the staging folder, `summary.json` last, and publishes them
+    /// as one set; returns their paths in the output folder, in that order.
     ///
     /// # Errors
     ///
-    /// A file cannot be written or renamed into place.
+    /// A file cannot be written, or the set cannot be published; the output folder is then
+    /// as it was.
     pub fn finish(
         self,
         scene: &Scene,
         world: &World,
         outcome: &RunOutcome<'_>,
     ) -> io::Result<Vec<PathBuf>> {
+        let Recorder {
+            csv,
+            sqlite,
+            svg,
+            html,
+            staging,
+        } = self;
+        let dir = staging.path().to_path_buf();
         let obstacles = obstacle_polygons(world);
-        let mut written = vec![self.csv.commit()?];
-        if let Some(db) = self.sqlite {
+        let mut written = vec![csv.commit()?];
+        if let Some(db) = sqlite {
             written.push(db.commit(&obstacles, scene_bounds(scene))?);
         }
-        if let Some(svg) = self.svg {
-            written.push(svg.commit(&self.dir, &scene.name, outcome.agents, &obstacles)?);
+        if let Some(svg) = svg {
+            written.push(svg.commit(&dir, &scene.name, outcome.agents, &obstacles)?);
         }
-        if let Some(page) = self.html {
-            written.extend(page.commit(&self.dir, scene, world, outcome)?);
+        if let Some(page) = html {
+            written.extend(page.commit(&dir, scene, world, outcome)?);
         }
-        written.push(outcome.summary.write(&self.dir)?);
-        Ok(written)
+        written.push(outcome.summary.write(&dir)?);
+        let dest = staging.publish().map_err(io::Error::other)?;
+        Ok(written
+            .iter()
+            .filter_map(|p| p.file_name().map(|n| dest.join(n)))
+            .collect())
     }
 }
 

@@ -16,9 +16,13 @@
 //! 5. **record**: state `s` goes to the recorder and the sinks if `s` is a multiple of
 //!    `record_every`;
 //! 6. **stop?**: by the scene's stop rule or the step limit ([`crate::stop`]); the last
-//!    state is always recorded, and the output files are put in place;
+//!    state is always recorded, and the output files are published as one set
+//!    ([`crate::output::publish`]);
 //! 7. **step**: [`World::step`] on the run's thread pool, `s += 1`, and every agent that has
 //!    not arrived yet adds its movement to its walked distance.
+//!
+//! Before each step, and once more before the files are published, the run asks its
+//! cancellation hook, if it has one ([`Simulation::cancel_when`]), whether to stop.
 //!
 //! Everything but the world step runs on the calling thread in a fixed order, and the step
 //! itself does not depend on the thread count, so a run's outputs are identical for any
@@ -28,6 +32,7 @@ mod summarize;
 
 use crate::agents::{AgentRecord, Records};
 use crate::metrics::{self, SeparationTracker};
+use crate::output::publish::OutputError;
 use crate::output::{FrameAgent, FrameSink, OutputOptions, Recorder, RunOutcome};
 use crate::spawn::Spawners;
 use crate::stop::{self, StopReason, StopRule};
@@ -134,6 +139,7 @@ pub struct Simulation {
     pool: Option<rayon::ThreadPool>,
     recorder: Option<Recorder>,
     sinks: Vec<Box<dyn FrameSink + Send>>,
+    should_stop: Option<Box<dyn Fn() -> bool + Send>>,
     written: Vec<PathBuf>,
     /// The current state (world steps taken).
     step: u64,
@@ -195,6 +201,7 @@ impl Simulation {
             pool: None,
             recorder: None,
             sinks: Vec::new(),
+            should_stop: None,
             written: Vec::new(),
             step: 0,
             observed: false,
@@ -211,19 +218,48 @@ impl Simulation {
         })
     }
 
-    /// Writes the run's files into `dir` (created if missing): `trajectories.csv` always, the
-    /// others as `outputs` asks, each under a temporary name until the run stops, then put in
-    /// place with `summary.json` last (see [`crate::output`]). Call it before the first
+    /// Writes the run's files for `dir`: `trajectories.csv` always, the others as `outputs`
+    /// asks. They are written into a fresh staging folder beside `dir` and, once the run
+    /// stops, published into `dir` as one set, replacing whatever an earlier run left there
+    /// (see [`crate::output::publish`]); `dir` and its parents are created if missing. Until
+    /// then the folder is locked against other runs. Call it before the first
     /// [`step`](Simulation::step): states handled before are not in the files.
     ///
     /// # Errors
     ///
-    /// The directory or a file in it cannot be created.
-    pub fn record_to(&mut self, dir: &Path, outputs: OutputOptions) -> io::Result<()> {
-        std::fs::create_dir_all(dir)?;
+    /// The folder cannot be used: it cannot be created, another run is writing into it, or
+    /// it holds files a run did not write ([`OutputError`]).
+    pub fn record_to(&mut self, dir: &Path, outputs: OutputOptions) -> Result<(), OutputError> {
+        // A second call replaces the first recorder, which deletes its staging folder first.
+        self.recorder = None;
         let recorder = Recorder::create(dir, &self.scene, &self.world, self.record_every, outputs)?;
         self.recorder = Some(recorder);
         Ok(())
+    }
+
+    /// Asks `should_stop` before every step, and once more before the files are published:
+    /// once it answers `true`, the run stops between two steps with
+    /// [`RunError::Cancelled`], deletes its unfinished files and leaves its output folder as
+    /// it was. `throng run` stops so on Ctrl-C.
+    ///
+    /// ```
+    /// use std::path::Path;
+    /// use std::sync::atomic::{AtomicBool, Ordering};
+    /// use std::sync::Arc;
+    /// use throng_sim::{RunError, Simulation};
+    ///
+    /// let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/head_on.toml");
+    /// let mut sim = Simulation::new(&throng_scene::load(&path)?)?;
+    /// let stop = Arc::new(AtomicBool::new(false));
+    /// let flag = Arc::clone(&stop);
+    /// sim.cancel_when(move || flag.load(Ordering::Relaxed));
+    /// sim.step()?;
+    /// stop.store(true, Ordering::Relaxed); // from a signal handler, another thread, …
+    /// assert!(matches!(sim.step(), Err(RunError::Cancelled { step: 1 })));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn cancel_when(&mut self, should_stop: impl Fn() -> bool + Send + 'static) {
+        self.should_stop = Some(Box::new(should_stop));
     }
 
     /// Also sends every recorded state to `sink` (from the next recorded state on).
@@ -241,8 +277,10 @@ impl Simulation {
     ///
     /// A spawner's agent is refused, a recorded state cannot be written, the thread pool
     /// cannot be built, or the world holds a value that is not finite: the run ends, and
-    /// its files are deleted. Putting the files in place at the end can fail too
-    /// ([`RunError::Commit`]); the summary is ready even then.
+    /// its files are deleted. The cancellation hook asked the run to stop
+    /// ([`RunError::Cancelled`]): the same. Either way the output folder is as it was.
+    /// Publishing the files at the end can fail too ([`RunError::Commit`]); the summary is
+    /// ready even then.
     pub fn step(&mut self) -> Result<Option<StopReason>, RunError> {
         if let Some(s) = self.stopped {
             return Ok(Some(s.reason));
@@ -250,22 +288,37 @@ impl Simulation {
         if self.halted {
             return Err(RunError::Halted);
         }
+        if self.cancelled() {
+            return Err(self.halt(RunError::Cancelled { step: self.step }));
+        }
         let started = Instant::now();
         let result = self.advance();
         self.wall_seconds += started.elapsed().as_secs_f64();
         match result {
+            Ok(Some(_)) if self.cancelled() => {
+                self.stopped = None;
+                Err(self.halt(RunError::Cancelled { step: self.step }))
+            }
             Ok(Some(reason)) => {
                 self.finish()?;
                 Ok(Some(reason))
             }
             Ok(None) => Ok(None),
-            Err(e) => {
-                // Dropping the unfinished recorder deletes its temporary files.
-                self.halted = true;
-                self.recorder = None;
-                Err(e)
-            }
+            Err(e) => Err(self.halt(e)),
         }
+    }
+
+    /// Whether the cancellation hook asks the run to stop.
+    fn cancelled(&self) -> bool {
+        self.should_stop.as_ref().is_some_and(|stop| stop())
+    }
+
+    /// Ends the run for good with `e`.
+    fn halt(&mut self, e: RunError) -> RunError {
+        // Dropping the unfinished recorder deletes its staging folder.
+        self.halted = true;
+        self.recorder = None;
+        e
     }
 
     /// Runs to the end and returns the summary (see [`step`](Simulation::step) for the
