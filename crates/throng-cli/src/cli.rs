@@ -2,11 +2,16 @@
 
 use crate::error::{CliError, EXIT_OK};
 use crate::progress::{human_rate, Progress};
+use crate::signals::Signals;
 use clap::{Args, Parser, Subcommand};
 use std::ffi::OsString;
 use std::fs;
 use std::path::{Path, PathBuf};
-use throng_sim::{OutputOptions, RunError, RunOptions, Simulation, StopReason, Summary};
+use std::sync::atomic::Ordering;
+use throng_sim::output::estimate::{human_bytes, SizeEstimate, SIZE_LIMIT};
+use throng_sim::{
+    OutputError, OutputOptions, RunError, RunOptions, Simulation, StopReason, Summary,
+};
 
 /// Throng: crowd simulation with ORCA collision avoidance.
 #[derive(Debug, Parser)]
@@ -41,26 +46,24 @@ pub struct ViewArgs {
     pub max_mb: u64,
 }
 
-/// Arguments of `throng run`.
+/// The most steps a run may take (`--steps`), and the longest recording interval
+/// (`--record-every`).
+pub const MAX_STEPS: u64 = 1_000_000_000;
+
+/// The most threads `--threads` accepts; more than 4 × the cores are capped with a warning.
+pub const MAX_THREADS: u16 = 1024;
+
+/// How far a run goes and what it records: the options `throng run` and `throng validate`
+/// share, so that `validate` refuses whatever `run` would.
 #[derive(Debug, Args)]
-pub struct RunArgs {
-    /// Scene file: .toml, .json, or a SteerSuite test case (.xml).
-    pub scene: PathBuf,
-    /// Output directory [default: ./out/NAME, NAME being the scene's name].
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Stop after at most N steps (replaces the scene's max_steps).
-    #[arg(long, value_name = "N")]
+pub struct RecordArgs {
+    /// Stop after at most N steps (replaces the scene's max_steps); 0 to 1000000000.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(0..=MAX_STEPS))]
     pub steps: Option<u64>,
-    /// Threads for the world step [default: one per core]. Results do not depend on it.
-    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u16).range(1..))]
-    pub threads: Option<u16>,
-    /// Record every K-th step in the trajectory files (the first and last always).
-    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    /// Record every K-th step in the trajectory files (the first and last always); 1 to
+    /// 1000000000.
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=MAX_STEPS))]
     pub record_every: u64,
-    /// No progress bar.
-    #[arg(long, short)]
-    pub quiet: bool,
     /// Also write trajectories.sqlite (JuPedSim's format, loadable with PedPy).
     #[arg(long)]
     pub sqlite: bool,
@@ -71,6 +74,41 @@ pub struct RunArgs {
     /// and view.json (what `throng view` needs to write it again).
     #[arg(long)]
     pub html: bool,
+    /// Run even if the outputs are estimated at more than 20 GiB.
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl RecordArgs {
+    /// The optional files asked for.
+    pub fn outputs(&self) -> OutputOptions {
+        OutputOptions {
+            sqlite: self.sqlite,
+            svg: self.svg,
+            html: self.html,
+        }
+    }
+}
+
+/// Arguments of `throng run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scene file: .toml, .json, or a SteerSuite test case (.xml).
+    pub scene: PathBuf,
+    /// Output directory [default: ./out/NAME, NAME being the scene's name]. The run's files
+    /// replace the folder's as one set when the run ends; it must hold nothing else.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Threads for the world step [default: one per core]; 1 to 1024, capped at 4 × the
+    /// cores. Results do not depend on it.
+    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u16).range(1..=MAX_THREADS as i64))]
+    pub threads: Option<u16>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Steps, recording and the optional files.
+    #[command(flatten)]
+    pub record: RecordArgs,
 }
 
 /// Arguments of `throng validate`.
@@ -78,6 +116,90 @@ pub struct RunArgs {
 pub struct ValidateArgs {
     /// Scene file: .toml, .json, or a SteerSuite test case (.xml).
     pub scene: PathBuf,
+    /// The run to check: steps, recording and optional files, as for `throng run`.
+    #[command(flatten)]
+    pub record: RecordArgs,
+}
+
+/// `requested` threads, capped at 4 × the available cores with a warning on stderr.
+pub fn capped_threads(requested: Option<u16>) -> Option<usize> {
+    let requested = usize::from(requested?);
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    let most = 4 * cores;
+    if requested > most {
+        eprintln!(
+            "warning: --threads {requested} is more than 4 × the {cores} cores; using {most} \
+             (results do not depend on it)"
+        );
+        Some(most)
+    } else {
+        Some(requested)
+    }
+}
+
+/// What a run would write, as one line.
+fn describe_estimate(e: &SizeEstimate, outputs: OutputOptions) -> String {
+    let mut files = vec![format!("trajectories.csv {}", human_bytes(e.csv))];
+    let mut could = Vec::new();
+    for (on, flag, file, bytes) in [
+        (outputs.sqlite, "--sqlite", "trajectories.sqlite", e.sqlite),
+        (outputs.svg, "--svg", "trajectories.svg at most", e.svg),
+        (outputs.html, "--html", "viewer.html at most", e.html),
+    ] {
+        if on {
+            files.push(format!("{file} {}", human_bytes(bytes)));
+        } else {
+            could.push(format!("{flag} {}", human_bytes(bytes)));
+        }
+    }
+    let mut line = format!(
+        "outputs: about {} for {} agents × {} recorded states ({})",
+        human_bytes(e.total(outputs)),
+        e.agents,
+        e.states,
+        files.join(", ")
+    );
+    if !could.is_empty() {
+        line.push_str(&format!("; would add: {}", could.join(", ")));
+    }
+    line.push_str(&format!(
+        "; limit without --force {}",
+        human_bytes(SIZE_LIMIT)
+    ));
+    line
+}
+
+/// Refuses a run estimated at more than [`SIZE_LIMIT`] unless `force`.
+fn check_size(e: &SizeEstimate, record: &RecordArgs) -> Result<(), CliError> {
+    let total = e.total(record.outputs());
+    if total <= SIZE_LIMIT {
+        return Ok(());
+    }
+    let what = format!(
+        "the run would write about {} ({} agents × {} recorded states), more than the limit \
+         of {}",
+        human_bytes(total),
+        e.agents,
+        e.states,
+        human_bytes(SIZE_LIMIT)
+    );
+    if record.force {
+        eprintln!("warning: {what}; going on (--force)");
+        return Ok(());
+    }
+    Err(CliError::Input(format!(
+        "{what}; record fewer states (--record-every K), take fewer steps (--steps N), or pass \
+         --force to write it anyway"
+    )))
+}
+
+/// The run options of `record` with `threads`.
+fn run_options(record: &RecordArgs, threads: Option<usize>) -> RunOptions {
+    RunOptions {
+        steps: record.steps,
+        threads,
+        record_every: record.record_every,
+    }
 }
 
 /// Runs the command line `args` (program name first) and returns the exit code. Errors are
@@ -106,12 +228,15 @@ pub fn main_with(args: impl IntoIterator<Item = OsString>) -> i32 {
     }
 }
 
-/// `throng validate`: load and build the scene, print what it contains.
+/// `throng validate`: load and build the scene, estimate what a run would write, print it.
 pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     let scene = throng_scene::load(&args.scene)?;
     // Building the world is the last check of a scene.
-    Simulation::new(&scene)?;
+    let sim = Simulation::with_options(&scene, run_options(&args.record, None))?;
+    let estimate = SizeEstimate::new(&scene, sim.step_limit(), args.record.record_every);
+    check_size(&estimate, &args.record)?;
     say!("{}", scene.describe());
+    say!("{}", describe_estimate(&estimate, args.record.outputs()));
     Ok(())
 }
 
@@ -163,58 +288,60 @@ pub fn default_out_dir(scene_name: &str) -> PathBuf {
 
 /// `throng run`.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
+    // From here on Ctrl-C stops the run between two steps instead of killing the process.
+    let signals =
+        Signals::install().map_err(|e| CliError::Run(format!("cannot handle Ctrl-C: {e}")))?;
     let scene = throng_scene::load(&args.scene)?;
     for warning in &scene.warnings {
         eprintln!("warning: {}: {warning}", scene.source.display());
     }
-    let options = RunOptions {
-        steps: args.steps,
-        threads: args.threads.map(usize::from),
-        record_every: args.record_every,
-    };
+    let options = run_options(&args.record, capped_threads(args.threads));
     let mut sim = Simulation::with_options(&scene, options)?;
+    let estimate = SizeEstimate::new(&scene, sim.step_limit(), args.record.record_every);
+    check_size(&estimate, &args.record)?;
     // The scene is valid: only now does anything appear on disk.
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| default_out_dir(&scene.name));
-    let existed = dir.is_dir();
-    fs::create_dir_all(&dir).map_err(|e| {
-        CliError::Run(format!(
-            "cannot create output directory {}: {e}",
-            dir.display()
-        ))
+    let flag = signals.flag();
+    sim.cancel_when(move || flag.load(Ordering::SeqCst) != 0);
+    sim.record_to(&dir, args.record.outputs())
+        .map_err(output_error)?;
+    let mut progress = Progress::new(!args.quiet, sim.step_limit(), &sim.scene().name);
+    // On an error the simulation drops its staging folder, which deletes it.
+    let result = sim.run_with(|p| progress.update(p));
+    progress.finish();
+    let summary = result.map_err(|e| match e {
+        RunError::Cancelled { step } => {
+            let signal = signals.received().unwrap_or(signal_hook::consts::SIGINT);
+            CliError::Interrupted {
+                signal,
+                message: format!(
+                    "interrupted by {} at step {step}: nothing was written, {} is as it was",
+                    crate::signals::name(signal),
+                    dir.display()
+                ),
+            }
+        }
+        RunError::Commit(e) => CliError::Run(format!("cannot write to {}: {e}", dir.display())),
+        e => CliError::Run(format!(
+            "{e}; the run was stopped and no output was written"
+        )),
     })?;
-    let result = run_into(&mut sim, args, &dir);
-    if result.is_err() && !existed {
-        // Leave nothing behind: the files were never put in place; drop the empty directory.
-        let _ = fs::remove_dir(&dir);
-    }
-    let summary = result?;
     print_summary(&summary, &dir, sim.written());
     Ok(())
 }
 
-fn run_into(sim: &mut Simulation, args: &RunArgs, dir: &Path) -> Result<Summary, CliError> {
-    let outputs = OutputOptions {
-        sqlite: args.sqlite,
-        svg: args.svg,
-        html: args.html,
-    };
-    let io_error = |e: &dyn std::fmt::Display| {
-        CliError::Run(format!("cannot write to {}: {e}", dir.display()))
-    };
-    sim.record_to(dir, outputs).map_err(|e| io_error(&e))?;
-    let mut progress = Progress::new(!args.quiet, sim.step_limit(), &sim.scene().name);
-    // On an error the simulation drops its unfinished files, which deletes them.
-    let result = sim.run_with(|p| progress.update(p));
-    progress.finish();
-    result.map_err(|e| match e {
-        RunError::Commit(e) => io_error(&e),
-        e => CliError::Run(format!(
-            "{e}; the run was stopped and no output was written"
+/// The command's error for an output folder that cannot be used.
+fn output_error(e: OutputError) -> CliError {
+    match e {
+        OutputError::Refused { .. } => CliError::Input(e.to_string()),
+        OutputError::Busy { .. } => CliError::Run(format!(
+            "{e}; wait for it to finish, or choose another --out"
         )),
-    })
+        _ => CliError::Run(e.to_string()),
+    }
 }
 
 fn opt_step(s: Option<u64>) -> String {

@@ -1,4 +1,6 @@
-//! The command's errors and their exit codes: 2 for bad input, 1 for failures while running.
+//! The command's errors and their exit codes: 2 for bad input, 1 for failures while running,
+//! 128 + the signal's number for a run stopped by a signal (130 for Ctrl-C, 143 for
+//! `SIGTERM`, 129 for `SIGHUP`).
 
 use std::fmt;
 
@@ -16,6 +18,13 @@ pub enum CliError {
     Input(String),
     /// Running failed.
     Run(String),
+    /// A signal stopped the run (the message says which and what was left).
+    Interrupted {
+        /// The signal's number.
+        signal: i32,
+        /// What happened.
+        message: String,
+    },
 }
 
 impl CliError {
@@ -24,6 +33,7 @@ impl CliError {
         match self {
             CliError::Input(_) => EXIT_BAD_INPUT,
             CliError::Run(_) => EXIT_FAILURE,
+            CliError::Interrupted { signal, .. } => 128 + signal,
         }
     }
 }
@@ -31,7 +41,9 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Input(m) | CliError::Run(m) => f.write_str(m),
+            CliError::Input(m) | CliError::Run(m) | CliError::Interrupted { message: m, .. } => {
+                f.write_str(m)
+            }
         }
     }
 }

@@ -13,7 +13,7 @@
 //! files): this crate is the command around them.
 //!
 //! Modules: [`cli`] (arguments and commands), [`progress`] (the progress bar),
-//! [`mod@bench`] (`throng bench`), [`error`] (exit codes).
+//! [`mod@bench`] (`throng bench`), [`error`] (exit codes), [`signals`] (Ctrl-C).
 
 #![warn(missing_docs)]
 
@@ -30,3 +30,4 @@ pub mod bench;
 pub mod cli;
 pub mod error;
 pub mod progress;
+pub mod signals;
