@@ -24,7 +24,7 @@ const HANDLED: [(i32, &str); 3] = [(SIGINT, "SIGINT"), (SIGTERM, "SIGTERM"), (SI
 #[cfg(not(unix))]
 const HANDLED: [(i32, &str); 2] = [(SIGINT, "SIGINT"), (SIGTERM, "SIGTERM")];
 
-/// The handlers of [`HANDLED`], removed again when dropped.
+/// The handlers of `SIGINT`, `SIGTERM` and `SIGHUP`, removed again when dropped.
 #[derive(Debug)]
 pub struct Signals {
     received: Arc<AtomicUsize>,
