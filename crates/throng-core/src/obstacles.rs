@@ -447,9 +447,13 @@ impl ObstacleSet {
             })
             .collect();
         self.bvh = Some(Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves));
-        let solids = (0..self.polygons.len() as u32)
-            .filter_map(|id| self.solid_leaf(id).map(|leaf| (id as usize, leaf)));
-        self.solids = Some(Bvh::from_iter(BvhBuildStrategy::Binned, solids));
+        let mut solids = Bvh::new();
+        for id in 0..self.polygons.len() as u32 {
+            if let Some(leaf) = self.solid_leaf(id) {
+                solids.insert(leaf, id);
+            }
+        }
+        self.solids = Some(solids);
     }
 
     /// Every preprocessed vertex; vertex `i` starts edge `i`.
