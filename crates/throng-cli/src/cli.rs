@@ -385,6 +385,15 @@ fn print_summary(s: &Summary, dir: &Path, written: &[PathBuf]) {
             s.agents
         );
     }
+    if s.nav_over_budget > 0 {
+        say!(
+            "warning: {} flow-field agents followed the roadmap instead: their fields did not \
+             fit in the navigation memory budget (peak {:.0} MiB; raise [simulation] \
+             nav_memory_mib, or give agents fewer distinct goals)",
+            s.nav_over_budget,
+            s.nav_cache_peak_bytes as f64 / f64::from(1 << 20)
+        );
+    }
     if let (Some(t), Some(r)) = (s.mean_time_to_goal, s.mean_path_length_ratio) {
         say!("mean time to goal {t:.2} s, mean path length ratio {r:.4}");
     }

@@ -55,6 +55,12 @@ pub struct Summary {
     /// Agents the navigator ever reported as stalled (far from their goal and making too
     /// little progress).
     pub stalled: usize,
+    /// The most memory navigation's roadmaps, flow grids and fields held at once, bytes
+    /// (within the scene's `nav_memory_mib`, but for the roadmap fallback's small fields).
+    pub nav_cache_peak_bytes: usize,
+    /// Flow-field agents switched to the roadmap because their field did not fit in the
+    /// navigation memory budget.
+    pub nav_over_budget: usize,
     /// Agents that left the world through an exit (`on_arrival = "remove"`).
     pub removed: usize,
     /// Exit flow, agents/s: (removed − 1) / (time of the last removal − time of the first);

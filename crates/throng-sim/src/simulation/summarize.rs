@@ -61,6 +61,8 @@ impl Simulation {
             collisions: self.separation.collisions(),
             agents_inside_obstacle: agents.iter().filter(|a| a.was_inside_obstacle).count(),
             stalled: agents.iter().filter(|a| a.was_stalled).count(),
+            nav_cache_peak_bytes: self.navigator.peak_cache_bytes(),
+            nav_over_budget: self.navigator.over_budget_count(),
             removed: removals.len(),
             flow,
             wall_seconds: self.wall_seconds,
