@@ -30,6 +30,7 @@ fn corpus() -> Vec<(PathBuf, String)> {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn every_bad_scene_is_refused_with_its_message_and_leaves_nothing() {
     let cases = corpus();
     assert!(cases.len() >= 25, "the corpus has {} cases", cases.len());

@@ -6,6 +6,7 @@ mod common;
 use common::*;
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn one_and_two_threads_write_identical_trajectories() {
     let tmp = tempfile::tempdir().unwrap();
     let scene = scenes_dir().join("dense.toml");

@@ -27,6 +27,7 @@ fn u64_of(s: &Value, key: &str) -> u64 {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn blocks_with_a_roadmap_all_arrive_and_nobody_enters_a_block() {
     let (s, _) = run("blocks_roadmap");
     assert_eq!(s["all_arrived"], true, "{s}");
@@ -35,6 +36,7 @@ fn blocks_with_a_roadmap_all_arrive_and_nobody_enters_a_block() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn the_evacuation_empties_the_room_through_the_door_and_reports_the_flow() {
     let (s, _) = run("evacuation");
     assert_eq!(u64_of(&s, "agents"), 500);

@@ -60,6 +60,7 @@ fn spawners_add_agents_with_new_ids_and_exits_remove_them() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn sqlite_trajectories_load_in_pedpy() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("se");

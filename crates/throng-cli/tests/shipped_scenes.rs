@@ -17,6 +17,7 @@ fn shipped_scenes() -> Vec<std::path::PathBuf> {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn every_shipped_scene_validates_and_runs_fifty_steps() {
     let scenes = shipped_scenes();
     assert!(
@@ -90,6 +91,7 @@ fn check_csv(out: &Path, agents: usize, steps: u64, k: u64) {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn circle_runs_until_all_250_agents_arrive() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("circle");
@@ -130,6 +132,7 @@ fn circle_runs_until_all_250_agents_arrive() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn blocks_runs_until_all_100_agents_arrive() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("blocks");

@@ -6,6 +6,7 @@ use common::*;
 use predicates::prelude::*;
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "long simulation: run with --release")]
 fn every_steersuite_sample_validates_and_runs_a_hundred_steps() {
     let Some(dir) = steersuite_dir() else {
         println!("skipped: no SteerSuite samples at ../shared/steersuite beside the repository");
