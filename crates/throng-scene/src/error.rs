@@ -62,10 +62,48 @@ impl fmt::Display for SceneError {
         }
         f.write_str(": ")?;
         if let Some(field) = &self.field {
-            write!(f, "{field}: ")?;
+            write!(f, "{}: ", capped(field))?;
         }
-        f.write_str(&self.message)
+        f.write_str(&cap_quotes(&self.message))
     }
+}
+
+/// Most characters of the file's own text an error quotes in one place: a 10 MB key is
+/// shown by its start and its length, not echoed whole.
+pub(crate) const MAX_QUOTED_CHARS: usize = 200;
+
+/// `text` cut to its first [`MAX_QUOTED_CHARS`] characters and its length, if longer.
+fn capped(text: &str) -> std::borrow::Cow<'_, str> {
+    match text.char_indices().nth(MAX_QUOTED_CHARS) {
+        None => text.into(),
+        Some((cut, _)) => format!(
+            "{}… ({} characters in all)",
+            &text[..cut],
+            text.chars().count()
+        )
+        .into(),
+    }
+}
+
+/// `message` with every `quoted` part capped (see [`capped`]).
+fn cap_quotes(message: &str) -> std::borrow::Cow<'_, str> {
+    if message.len() <= MAX_QUOTED_CHARS {
+        return message.into();
+    }
+    let parts: Vec<&str> = message.split('`').collect();
+    let mut out = String::with_capacity(message.len().min(4 * MAX_QUOTED_CHARS));
+    for (i, part) in parts.iter().enumerate() {
+        if i > 0 {
+            out.push('`');
+        }
+        // Odd parts are inside backquotes (when they close).
+        if i % 2 == 1 && i + 1 < parts.len() {
+            out.push_str(&capped(part));
+        } else {
+            out.push_str(part);
+        }
+    }
+    out.into()
 }
 
 impl std::error::Error for SceneError {}
@@ -107,6 +145,11 @@ pub(crate) fn explain_serde_message(message: &str, path: &str) -> String {
     if let Some(rest) = message.strip_prefix("missing field ") {
         return format!("missing required field {rest}");
     }
+    // serde names the Rust type a table is read into; the file only needs a table.
+    let message = match message.find("expected struct Raw") {
+        Some(at) => format!("{}expected a table of named fields", &message[..at]),
+        None => message.to_owned(),
+    };
     message
         .replace("expected f32", "expected a number")
         .replace("expected u32", "expected a whole number >= 0")

@@ -162,8 +162,24 @@ fn document<'t>(text: &'t str, origin: &Path) -> Result<Document<'t>, SceneError
             .strip_suffix(&format!(" at {pos}"))
             .unwrap_or(&full)
             .to_string();
-        SceneError::new(origin, format!("XML error: {message}"))
-            .at(pos.row as usize, pos.col as usize)
+        // An element left open is reported where the text ends, which is where the file
+        // was cut short, not at the root element's start.
+        let (row, col) = match &e {
+            roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode => {
+                let (line, last) = text.rsplit_once('\n').map_or((0, text), |(head, last)| {
+                    (head.matches('\n').count() + 1, last)
+                });
+                (line + 1, last.chars().count() + 1)
+            }
+            _ => (pos.row as usize, pos.col as usize),
+        };
+        let message = match &e {
+            roxmltree::Error::UnclosedRootNode => {
+                "the file ends before its root element is closed (was it cut short?)".to_owned()
+            }
+            _ => message,
+        };
+        SceneError::new(origin, format!("XML error: {message}")).at(row, col)
     })
 }
 
