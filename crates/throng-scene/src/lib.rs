@@ -136,6 +136,7 @@ pub mod rng;
 mod scene;
 mod schema;
 pub mod steersuite;
+mod targets;
 mod validate;
 mod world;
 

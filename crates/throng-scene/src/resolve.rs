@@ -599,6 +599,16 @@ pub(crate) fn resolve(raw: RawScene, src: &Source<'_>, origin: &Path) -> Result<
         spawners.push(spawner(&mut r, &format!("spawners[{i}]"), s, defaults)?);
     }
 
+    crate::targets::check(
+        crowd.placer.obstacles(),
+        &obstacle_specs,
+        &raw,
+        &crowd.agents,
+        &group_summaries,
+        &spawners,
+        |path, message| r.err(path, message),
+    )?;
+
     if crowd.agents.is_empty() && spawners.is_empty() {
         return Err(SceneError::new(
             src.file,

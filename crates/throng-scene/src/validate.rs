@@ -138,6 +138,11 @@ impl Placer {
         }
     }
 
+    /// The obstacles agents are placed against.
+    pub fn obstacles(&self) -> &ObstacleSet {
+        &self.obstacles
+    }
+
     /// Starts a new origin (an `[[agents]]` entry or a group), named in messages.
     pub fn begin(&mut self, name: String) {
         self.origin_names.push(name);
