@@ -1,0 +1,489 @@
+//! Static polygonal obstacles: validation ([`polygon`](self)'s checks), RVO2's vertex
+//! preprocessing, a spatial index, and the queries asked of it (line of sight, rays, discs).
+//!
+//! An obstacle is a closed polygon given as a vertex list. A *solid* obstacle (a pillar, a
+//! block) lists its vertices counter-clockwise; an enclosing *boundary* (the walls of a room,
+//! agents inside) lists them clockwise, as in RVO2. Agents are repelled from the right-hand
+//! side of every edge, so the wrong winding turns an obstacle inside out; Throng therefore
+//! asks which of the two is meant and refuses a polygon whose winding disagrees, instead of
+//! silently producing bad motion. A two-vertex obstacle is a thin wall, repulsive on both
+//! sides.
+//!
+//! Each polygon is preprocessed once into [`ObstacleVertex`] records (next/prev links, unit
+//! direction of the outgoing edge, convexity) and every edge is put into a parry2d bounding
+//! volume hierarchy for the per-agent obstacle-neighbour query.
+
+mod polygon;
+mod queries;
+
+pub use polygon::{validate_polygon, ObstacleError, ObstacleKind, Winding};
+pub use queries::{DiscContact, RayHit};
+
+use crate::math::{abs_sq, dot, left_of, normalize, scale};
+use glam::Vec2;
+use parry2d::bounding_volume::Aabb;
+use parry2d::partitioning::{Bvh, BvhBuildStrategy};
+use std::fmt;
+
+/// One preprocessed obstacle vertex, and the edge that leaves it towards `next`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleVertex {
+    /// Position, m.
+    pub point: Vec2,
+    /// Unit direction from this vertex to the next.
+    pub unit_dir: Vec2,
+    /// Index of the next vertex of the same polygon.
+    pub next: u32,
+    /// Index of the previous vertex of the same polygon.
+    pub prev: u32,
+    /// Whether the polygon is convex at this vertex (always true for a two-vertex wall).
+    pub is_convex: bool,
+    /// Which obstacle (in insertion order) the vertex belongs to.
+    pub obstacle: u32,
+}
+
+/// All static obstacles of a world, preprocessed and indexed.
+///
+/// Two bounding volume hierarchies index them: one over every edge (the obstacle-neighbour,
+/// distance, line-of-sight and ray queries) and one over every solid polygon's bounding box
+/// (point containment). Adding a polygon inserts its leaves into both, at a cost that grows
+/// with the logarithm of the set's size; [`ObstacleSet::add_all`] builds both at once.
+#[derive(Clone, Default)]
+pub struct ObstacleSet {
+    vertices: Vec<ObstacleVertex>,
+    polygons: Vec<(ObstacleKind, std::ops::Range<u32>)>,
+    /// Bounding box of each polygon, (min, max) in m.
+    bounds: Vec<(Vec2, Vec2)>,
+    /// The edges: leaf `i` is the edge leaving vertex `i`.
+    bvh: Option<Bvh>,
+    /// The solid polygons with three or more vertices: leaf `i` is polygon `i`'s box.
+    solids: Option<Bvh>,
+    /// The enclosing boundaries (a point outside one is in its walls, whatever its box).
+    boundaries: Vec<u32>,
+}
+
+impl fmt::Debug for ObstacleSet {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("ObstacleSet")
+            .field("polygons", &self.polygons.len())
+            .field("vertices", &self.vertices.len())
+            .finish()
+    }
+}
+
+impl ObstacleSet {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Validates and adds a polygon; returns its index among the obstacles.
+    pub fn add(&mut self, vertices: &[Vec2], kind: ObstacleKind) -> Result<usize, ObstacleError> {
+        validate_polygon(vertices, kind)?;
+        let id = self.push_polygon(vertices, kind);
+        let edges = self.polygons[id as usize].1.clone();
+        let bvh = self.bvh.get_or_insert_with(Bvh::new);
+        for e in edges {
+            let (a, b) = edge_of(&self.vertices, e);
+            bvh.insert(Aabb::new(a.min(b), a.max(b)), e);
+        }
+        if let Some(leaf) = self.solid_leaf(id) {
+            self.solids.get_or_insert_with(Bvh::new).insert(leaf, id);
+        }
+        Ok(id as usize)
+    }
+
+    /// Validates every polygon, then adds them all and builds the indexes once: the way to
+    /// load a scene's thousands of obstacles. Returns the index of the first one added; on
+    /// an error, nothing is added and the error comes with the polygon's position in
+    /// `polygons`.
+    pub fn add_all<'a>(
+        &mut self,
+        polygons: impl IntoIterator<Item = (&'a [Vec2], ObstacleKind)>,
+    ) -> Result<usize, (usize, ObstacleError)> {
+        let polygons: Vec<(&[Vec2], ObstacleKind)> = polygons.into_iter().collect();
+        for (i, (vertices, kind)) in polygons.iter().enumerate() {
+            validate_polygon(vertices, *kind).map_err(|e| (i, e))?;
+        }
+        let first = self.polygons.len();
+        for (vertices, kind) in polygons {
+            self.push_polygon(vertices, kind);
+        }
+        self.rebuild_index();
+        Ok(first)
+    }
+
+    /// Appends a validated polygon's vertices and records; returns its index. The indexes
+    /// are not touched.
+    fn push_polygon(&mut self, vertices: &[Vec2], kind: ObstacleKind) -> u32 {
+        let id = self.polygons.len() as u32;
+        let base = self.vertices.len() as u32;
+        let n = vertices.len();
+        for i in 0..n {
+            let prev = if i == 0 { n - 1 } else { i - 1 };
+            let next = if i == n - 1 { 0 } else { i + 1 };
+            let is_convex = n == 2 || left_of(vertices[prev], vertices[i], vertices[next]) >= 0.0;
+            self.vertices.push(ObstacleVertex {
+                point: vertices[i],
+                unit_dir: normalize(vertices[next] - vertices[i]),
+                next: base + next as u32,
+                prev: base + prev as u32,
+                is_convex,
+                obstacle: id,
+            });
+        }
+        self.polygons.push((kind, base..base + n as u32));
+        let lo = vertices
+            .iter()
+            .copied()
+            .fold(Vec2::splat(f32::INFINITY), Vec2::min);
+        let hi = vertices
+            .iter()
+            .copied()
+            .fold(Vec2::splat(f32::NEG_INFINITY), Vec2::max);
+        self.bounds.push((lo, hi));
+        if kind == ObstacleKind::Boundary {
+            self.boundaries.push(id);
+        }
+        id
+    }
+
+    /// The containment index's leaf for polygon `id`: its box, if it is a solid with an
+    /// inside (three or more vertices).
+    fn solid_leaf(&self, id: u32) -> Option<Aabb> {
+        let (kind, range) = &self.polygons[id as usize];
+        let (lo, hi) = self.bounds[id as usize];
+        (*kind == ObstacleKind::Solid && range.len() >= 3).then(|| Aabb::new(lo, hi))
+    }
+
+    /// Builds both indexes from scratch.
+    fn rebuild_index(&mut self) {
+        let leaves: Vec<Aabb> = (0..self.vertices.len() as u32)
+            .map(|e| {
+                let (a, b) = edge_of(&self.vertices, e);
+                Aabb::new(a.min(b), a.max(b))
+            })
+            .collect();
+        self.bvh = Some(Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves));
+        let mut solids = Bvh::new();
+        for id in 0..self.polygons.len() as u32 {
+            if let Some(leaf) = self.solid_leaf(id) {
+                solids.insert(leaf, id);
+            }
+        }
+        self.solids = Some(solids);
+    }
+
+    /// Every preprocessed vertex; vertex `i` starts edge `i`.
+    pub fn vertices(&self) -> &[ObstacleVertex] {
+        &self.vertices
+    }
+
+    /// Number of obstacles (polygons).
+    pub fn len(&self) -> usize {
+        self.polygons.len()
+    }
+
+    /// Whether there are no obstacles.
+    pub fn is_empty(&self) -> bool {
+        self.polygons.is_empty()
+    }
+
+    /// The vertices and kind of obstacle `index`, as given.
+    pub fn polygon(&self, index: usize) -> Option<(ObstacleKind, impl Iterator<Item = Vec2> + '_)> {
+        let (kind, range) = self.polygons.get(index)?.clone();
+        Some((
+            kind,
+            self.vertices[range.start as usize..range.end as usize]
+                .iter()
+                .map(|v| v.point),
+        ))
+    }
+
+    /// Whether `p` is inside a solid obstacle or outside a boundary (in the walls). Solids
+    /// are found through their boxes' index.
+    pub fn contains_point(&self, p: Vec2) -> bool {
+        let in_polygon = |id: u32| {
+            let range = &self.polygons[id as usize].1;
+            point_in_polygon(&self.vertices[range.start as usize..range.end as usize], p)
+        };
+        if self.boundaries.iter().any(|&b| !in_polygon(b)) {
+            return true;
+        }
+        let Some(solids) = &self.solids else {
+            return false;
+        };
+        let query = Aabb::new(p, p);
+        let found = solids.intersect_aabb(&query).any(in_polygon);
+        found
+    }
+
+    /// Distance from `p` to the nearest obstacle edge, m (infinite without obstacles).
+    pub fn distance_to_edges(&self, p: Vec2) -> f32 {
+        self.vertices
+            .iter()
+            .map(|v| segment_distance_sq(p, v.point, self.vertices[v.next as usize].point))
+            .fold(f32::INFINITY, f32::min)
+            .sqrt()
+    }
+
+    /// Distance from `p` to the nearest obstacle edge if one lies within `range`, m;
+    /// infinite otherwise. Uses the spatial index.
+    pub fn distance_to_edges_near(&self, p: Vec2, range: f32) -> f32 {
+        let Some(bvh) = &self.bvh else {
+            return f32::INFINITY;
+        };
+        let query = Aabb::new(p - Vec2::splat(range), p + Vec2::splat(range));
+        let mut best = f32::INFINITY;
+        for leaf in bvh.intersect_aabb(&query) {
+            let v = &self.vertices[leaf as usize];
+            best = best.min(segment_distance_sq(
+                p,
+                v.point,
+                self.vertices[v.next as usize].point,
+            ));
+        }
+        best.sqrt()
+    }
+
+    /// Collects the obstacle neighbours of an agent at `position` with squared range
+    /// `range_sq`, RVO2's rule: every edge that has the agent strictly on its right and lies
+    /// closer than the range, ordered by (squared distance, vertex index).
+    ///
+    /// `out` is cleared first; entries are `(distance², vertex index)`.
+    pub fn neighbors(&self, position: Vec2, range_sq: f32, out: &mut Vec<(f32, u32)>) {
+        out.clear();
+        let Some(bvh) = &self.bvh else { return };
+        if self.vertices.is_empty() {
+            return;
+        }
+        let range = range_sq.sqrt();
+        let query = Aabb::new(position - Vec2::splat(range), position + Vec2::splat(range));
+        for leaf in bvh.intersect_aabb(&query) {
+            let v1 = &self.vertices[leaf as usize];
+            let p1 = v1.point;
+            let p2 = self.vertices[v1.next as usize].point;
+            let agent_left_of_line = left_of(p1, p2, position);
+            let dist_sq_line = agent_left_of_line * agent_left_of_line / abs_sq(p2 - p1);
+            if !(dist_sq_line < range_sq && agent_left_of_line < 0.0) {
+                continue;
+            }
+            let dist_sq = rvo_segment_distance_sq(position, p1, p2);
+            if dist_sq < range_sq {
+                insert_sorted(out, (dist_sq, leaf));
+            }
+        }
+    }
+}
+
+fn insert_sorted(out: &mut Vec<(f32, u32)>, item: (f32, u32)) {
+    let mut i = out.len();
+    out.push(item);
+    while i > 0 && (item.0 < out[i - 1].0 || (item.0 == out[i - 1].0 && item.1 < out[i - 1].1)) {
+        out[i] = out[i - 1];
+        i -= 1;
+    }
+    out[i] = item;
+}
+
+/// The end points of edge `e` (from vertex `e` to the next one of its polygon).
+#[inline(always)]
+fn edge_of(vertices: &[ObstacleVertex], e: u32) -> (Vec2, Vec2) {
+    let v = &vertices[e as usize];
+    (v.point, vertices[v.next as usize].point)
+}
+
+/// Squared distance from `p` to segment `a–b`, computed exactly as RVO2's obstacle-neighbour
+/// insertion does.
+fn rvo_segment_distance_sq(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    let ab = b - a;
+    let r = dot(p - a, ab) / abs_sq(ab);
+    if r < 0.0 {
+        abs_sq(p - a)
+    } else if r > 1.0 {
+        abs_sq(p - b)
+    } else {
+        abs_sq(p - (a + scale(r, ab)))
+    }
+}
+
+/// Squared distance from `p` to segment `a–b`.
+pub fn segment_distance_sq(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    rvo_segment_distance_sq(p, a, b)
+}
+
+/// Even–odd point-in-polygon test.
+fn point_in_polygon(verts: &[ObstacleVertex], p: Vec2) -> bool {
+    let mut inside = false;
+    let n = verts.len();
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (verts[i].point, verts[j].point);
+        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(ccw: bool) -> Vec<Vec2> {
+        let mut v = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(0.0, 1.0),
+        ];
+        if !ccw {
+            v.reverse();
+        }
+        v
+    }
+
+    #[test]
+    fn solid_square_is_accepted_and_convex_everywhere() {
+        let mut set = ObstacleSet::new();
+        set.add(&square(true), ObstacleKind::Solid).unwrap();
+        assert!(set.vertices().iter().all(|v| v.is_convex));
+        assert_eq!(set.vertices()[0].next, 1);
+        assert_eq!(set.vertices()[0].prev, 3);
+        assert_eq!(set.vertices()[0].unit_dir, Vec2::X);
+    }
+
+    #[test]
+    fn wrong_winding_is_refused_with_both_windings_named() {
+        let mut set = ObstacleSet::new();
+        let err = set.add(&square(false), ObstacleKind::Solid).unwrap_err();
+        assert_eq!(
+            err,
+            ObstacleError::WrongWinding {
+                expected: Winding::CounterClockwise,
+                got: Winding::Clockwise
+            }
+        );
+        assert!(err.to_string().contains("clockwise"));
+        assert!(set.add(&square(true), ObstacleKind::Boundary).is_err());
+        assert!(set.add(&square(false), ObstacleKind::Boundary).is_ok());
+    }
+
+    #[test]
+    fn degenerate_polygons_are_refused() {
+        let mut set = ObstacleSet::new();
+        assert!(matches!(
+            set.add(&[Vec2::ZERO], ObstacleKind::Solid),
+            Err(ObstacleError::TooFewVertices { got: 1, .. })
+        ));
+        let repeated = [Vec2::ZERO, Vec2::X, Vec2::X, Vec2::Y];
+        assert!(matches!(
+            set.add(&repeated, ObstacleKind::Solid),
+            Err(ObstacleError::RepeatedVertex {
+                first: 1,
+                second: 2
+            })
+        ));
+        let nan = [Vec2::ZERO, Vec2::new(f32::NAN, 0.0), Vec2::Y];
+        assert!(matches!(
+            set.add(&nan, ObstacleKind::Solid),
+            Err(ObstacleError::NonFiniteVertex { index: 1 })
+        ));
+        let line = [Vec2::ZERO, Vec2::X, Vec2::new(2.0, 0.0)];
+        assert_eq!(
+            set.add(&line, ObstacleKind::Solid),
+            Err(ObstacleError::ZeroArea)
+        );
+        // A bow tie: edges 0 and 2 cross.
+        let bowtie = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(0.0, 2.0),
+            Vec2::new(2.0, 2.0),
+        ];
+        assert!(matches!(
+            validate_polygon(&bowtie, ObstacleKind::Solid),
+            Err(ObstacleError::SelfIntersecting { .. }) | Err(ObstacleError::ZeroArea)
+        ));
+        assert!(set.is_empty());
+    }
+
+    #[test]
+    fn non_convex_vertex_is_flagged() {
+        // An L shape, counter-clockwise; the inner corner (1, 1) is non-convex.
+        let l = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(2.0, 1.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.0, 2.0),
+            Vec2::new(0.0, 2.0),
+        ];
+        let mut set = ObstacleSet::new();
+        set.add(&l, ObstacleKind::Solid).unwrap();
+        let convex: Vec<bool> = set.vertices().iter().map(|v| v.is_convex).collect();
+        assert_eq!(convex, [true, true, true, false, true, true]);
+    }
+
+    #[test]
+    fn neighbours_are_edges_with_the_agent_on_their_right_within_range() {
+        let mut set = ObstacleSet::new();
+        set.add(&square(true), ObstacleKind::Solid).unwrap();
+        let mut out = Vec::new();
+        // Below the square: only the bottom edge (0 → 1) faces the agent.
+        set.neighbors(Vec2::new(0.5, -1.0), 4.0, &mut out);
+        assert_eq!(out.iter().map(|e| e.1).collect::<Vec<_>>(), [0]);
+        assert_eq!(out[0].0, 1.0);
+        // Out of range.
+        set.neighbors(Vec2::new(0.5, -3.0), 4.0, &mut out);
+        assert!(out.is_empty());
+        // Diagonal from the corner (1, 0): both edges meeting there, tie broken by index.
+        set.neighbors(Vec2::new(2.0, -1.0), 9.0, &mut out);
+        assert_eq!(out.iter().map(|e| e.1).collect::<Vec<_>>(), [0, 1]);
+    }
+
+    #[test]
+    fn containment_and_visibility() {
+        let mut set = ObstacleSet::new();
+        set.add(&square(true), ObstacleKind::Solid).unwrap();
+        assert!(set.contains_point(Vec2::new(0.5, 0.5)));
+        assert!(!set.contains_point(Vec2::new(1.5, 0.5)));
+        assert!(!set.segment_clear(Vec2::new(-1.0, 0.5), Vec2::new(2.0, 0.5), 0.0));
+        assert!(set.segment_clear(Vec2::new(-1.0, 1.5), Vec2::new(2.0, 1.5), 0.0));
+        // Clearance widens the walls: the top edge lies 0.5 m below the segment.
+        assert!(set.segment_clear(Vec2::new(-1.0, 1.5), Vec2::new(2.0, 1.5), 0.4));
+        assert!(!set.segment_clear(Vec2::new(-1.0, 1.5), Vec2::new(2.0, 1.5), 0.6));
+        // Diagonal past the corner (1, 1) at distance √2 / 2 ≈ 0.707.
+        assert!(set.segment_clear(Vec2::new(1.0, 2.0), Vec2::new(2.0, 1.0), 0.7));
+        assert!(!set.segment_clear(Vec2::new(1.0, 2.0), Vec2::new(2.0, 1.0), 0.71));
+        assert!(ObstacleSet::new().segment_clear(Vec2::ZERO, Vec2::X, 1.0));
+        // The nearest edge within a range, through the index.
+        assert!((set.distance_to_edges_near(Vec2::new(0.5, -0.5), 3.0) - 0.5).abs() < 1e-6);
+        assert_eq!(
+            set.distance_to_edges_near(Vec2::new(10.0, 10.0), 3.0),
+            f32::INFINITY
+        );
+    }
+
+    #[test]
+    fn rays_stop_at_the_first_edge_from_either_side() {
+        let mut set = ObstacleSet::new();
+        set.add(&square(true), ObstacleKind::Solid).unwrap();
+        let hit = set.cast_ray(Vec2::new(-2.0, 0.5), Vec2::X, 10.0).unwrap();
+        assert!((hit.distance - 2.0).abs() < 1e-6, "{hit:?}");
+        assert_eq!(hit.edge, 3, "the left edge runs from vertex 3 to vertex 0");
+        // From inside, the far wall.
+        let hit = set.cast_ray(Vec2::new(0.5, 0.5), Vec2::X, 10.0).unwrap();
+        assert!((hit.distance - 0.5).abs() < 1e-6);
+        assert_eq!(hit.edge, 1);
+        // Out of range, pointing away, and past the corner.
+        assert_eq!(set.cast_ray(Vec2::new(-2.0, 0.5), Vec2::X, 1.5), None);
+        assert_eq!(set.cast_ray(Vec2::new(-2.0, 0.5), -Vec2::X, 10.0), None);
+        assert_eq!(set.cast_ray(Vec2::new(-2.0, 1.5), Vec2::X, 10.0), None);
+        assert_eq!(ObstacleSet::new().cast_ray(Vec2::ZERO, Vec2::X, 10.0), None);
+        // Along an edge: it is met where it begins.
+        let hit = set.cast_ray(Vec2::new(-1.0, 0.0), Vec2::X, 10.0).unwrap();
+        assert!((hit.distance - 1.0).abs() < 1e-6, "{hit:?}");
+    }
+}

@@ -1,0 +1,341 @@
+//! Queries of an [`ObstacleSet`] beyond the step's obstacle neighbours: line of sight with a
+//! clearance, rays, and discs against obstacles.
+
+use super::{point_in_polygon, segment_distance_sq, ObstacleSet};
+use crate::math::{abs_sq, det, dot};
+use glam::Vec2;
+use parry2d::bounding_volume::Aabb;
+use parry2d::query::Ray;
+
+/// Whether the segment `a–b` meets the box `[lo, hi]` (slab test).
+fn segment_meets_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for (o, dd, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
+        if dd == 0.0 {
+            if o < l || o > h {
+                return false;
+            }
+        } else {
+            let inv = 1.0 / dd;
+            let (mut ta, mut tb) = ((l - o) * inv, (h - o) * inv);
+            if ta > tb {
+                std::mem::swap(&mut ta, &mut tb);
+            }
+            t0 = t0.max(ta);
+            t1 = t1.min(tb);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether segments `a–b` and `p–q` cross properly (each strictly separates the other's
+/// endpoints).
+fn segments_cross_properly(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> bool {
+    let d1 = det(q - p, a - p);
+    let d2 = det(q - p, b - p);
+    let d3 = det(b - a, p - a);
+    let d4 = det(b - a, q - a);
+    d1 * d2 < 0.0 && d3 * d4 < 0.0
+}
+
+/// Squared distance between two segments that do not cross.
+fn segment_segment_distance_sq(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> f32 {
+    segment_distance_sq(a, p, q)
+        .min(segment_distance_sq(b, p, q))
+        .min(segment_distance_sq(p, a, b))
+        .min(segment_distance_sq(q, a, b))
+}
+
+impl ObstacleSet {
+    /// Whether the segment `a–b` keeps at least `clearance` (m) from every obstacle edge: no
+    /// edge crosses it and none comes nearer than `clearance`. With `clearance = 0` this is
+    /// plain line of sight (an edge that only touches the segment does not block it). Only
+    /// the edges whose boxes the widened segment meets are tested.
+    pub fn segment_clear(&self, a: Vec2, b: Vec2, clearance: f32) -> bool {
+        let Some(bvh) = &self.bvh else { return true };
+        if self.vertices.is_empty() {
+            return true;
+        }
+        let c = clearance.max(0.0);
+        let c_sq = c * c;
+        let pad = Vec2::splat(c);
+        let mut candidates =
+            bvh.leaves(|node| segment_meets_box(a, b, node.mins() - pad, node.maxs() + pad));
+        !candidates.any(|leaf| {
+            let v = &self.vertices[leaf as usize];
+            let (p, q) = (v.point, self.vertices[v.next as usize].point);
+            segments_cross_properly(a, b, p, q)
+                || (c > 0.0 && segment_segment_distance_sq(a, b, p, q) < c_sq)
+        })
+    }
+}
+
+/// Where a ray first meets an obstacle edge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayHit {
+    /// Distance from the ray's origin to the hit, m.
+    pub distance: f32,
+    /// The edge hit: the index of its first vertex in [`ObstacleSet::vertices`].
+    pub edge: u32,
+}
+
+/// Distance along the ray `origin + t · dir` (`dir` a unit vector) to segment `a–b`, if it
+/// meets it for `0 ≤ t ≤ max`. A ray that runs along a segment hits it where it first touches.
+fn ray_segment(origin: Vec2, dir: Vec2, max: f32, a: Vec2, b: Vec2) -> Option<f32> {
+    let ab = b - a;
+    let denom = det(dir, ab);
+    let ao = a - origin;
+    if denom.abs() <= f32::EPSILON * abs_sq(ab).sqrt() {
+        // Parallel: a hit only when collinear, at the nearer end ahead (or 0 if inside).
+        if det(ao, dir).abs() > 1e-6 * (1.0 + abs_sq(ao).sqrt()) {
+            return None;
+        }
+        let (ta, tb) = (dot(ao, dir), dot(b - origin, dir));
+        let (lo, hi) = (ta.min(tb), ta.max(tb));
+        let t = if lo <= 0.0 { 0.0 } else { lo };
+        return (hi >= 0.0 && t <= max).then_some(t);
+    }
+    let t = det(ao, ab) / denom;
+    let s = det(ao, dir) / denom;
+    ((0.0..=max).contains(&t) && (0.0..=1.0).contains(&s)).then_some(t)
+}
+
+impl ObstacleSet {
+    /// The first obstacle edge that the ray from `origin` along the unit vector `dir` meets
+    /// within `max_distance` (m), through the edges' spatial index. Both sides of an edge
+    /// stop the ray (a range sensor sees walls from inside and outside alike). Ties between
+    /// edges at the same distance go to the lower edge index.
+    pub fn cast_ray(&self, origin: Vec2, dir: Vec2, max_distance: f32) -> Option<RayHit> {
+        let bvh = self.bvh.as_ref()?;
+        if self.vertices.is_empty()
+            || max_distance.is_nan()
+            || max_distance < 0.0
+            || !dir.is_finite()
+        {
+            return None;
+        }
+        let ray = Ray::new(origin, dir);
+        let best = std::cell::Cell::new((max_distance, u32::MAX));
+        let _ = bvh.cast_ray(&ray, max_distance, |leaf, _| {
+            let v = &self.vertices[leaf as usize];
+            let b = self.vertices[v.next as usize].point;
+            let (best_t, best_edge) = best.get();
+            let t = ray_segment(origin, dir, best_t, v.point, b)?;
+            if t < best_t || (t == best_t && leaf < best_edge) {
+                best.set((t, leaf));
+            }
+            Some(t)
+        });
+        let (distance, edge) = best.get();
+        (edge != u32::MAX).then_some(RayHit { distance, edge })
+    }
+}
+
+/// How a disc meets the obstacles of a set (see [`ObstacleSet::disc_contact`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DiscContact {
+    /// The centre is on the solid side of an obstacle: inside a solid polygon, or outside
+    /// an enclosing boundary.
+    Inside {
+        /// The obstacle's index (insertion order).
+        obstacle: usize,
+    },
+    /// The centre is clear, but an edge of the obstacle lies nearer than the radius.
+    Overlap {
+        /// The obstacle's index (insertion order).
+        obstacle: usize,
+        /// Distance from the centre to the obstacle's nearest edge, m.
+        distance: f32,
+    },
+}
+
+impl ObstacleSet {
+    /// The lowest-indexed obstacle whose solid side holds `p`: a solid polygon (of three or
+    /// more vertices) around it, or an enclosing boundary it is outside of. Solids are
+    /// found through their boxes' index; a two-vertex wall has no inside.
+    pub fn obstacle_at(&self, p: Vec2) -> Option<usize> {
+        let in_polygon = |id: u32| {
+            let range = &self.polygons[id as usize].1;
+            point_in_polygon(&self.vertices[range.start as usize..range.end as usize], p)
+        };
+        // Boundaries are listed in index order.
+        let mut best = self.boundaries.iter().copied().find(|&b| !in_polygon(b));
+        if let Some(solids) = &self.solids {
+            for id in solids.intersect_aabb(&Aabb::new(p, p)) {
+                if best.is_none_or(|b| id < b) && in_polygon(id) {
+                    best = Some(id);
+                }
+            }
+        }
+        best.map(|b| b as usize)
+    }
+
+    /// How a disc of `radius` (m) at `center` meets the obstacles, `None` when it is clear:
+    /// a centre on the solid side of an obstacle ([`ObstacleSet::obstacle_at`]) wins over
+    /// an edge nearer than `radius` (strictly: touching is clear), and of several obstacles
+    /// the lowest index wins. Edges are found through the edges' index.
+    pub fn disc_contact(&self, center: Vec2, radius: f32) -> Option<DiscContact> {
+        if let Some(obstacle) = self.obstacle_at(center) {
+            return Some(DiscContact::Inside { obstacle });
+        }
+        let bvh = self.bvh.as_ref()?;
+        if self.vertices.is_empty() || radius.is_nan() || radius <= 0.0 {
+            return None;
+        }
+        // A slightly wider box, so that rounding cannot hide an edge the exact test takes.
+        let pad = Vec2::splat(radius * (1.0 + 1e-4));
+        let mut best: Option<(u32, f32)> = None;
+        for leaf in bvh.intersect_aabb(&Aabb::new(center - pad, center + pad)) {
+            let v = &self.vertices[leaf as usize];
+            let d_sq = segment_distance_sq(center, v.point, self.vertices[v.next as usize].point);
+            let better = match best {
+                None => true,
+                Some((o, b)) => v.obstacle < o || (v.obstacle == o && d_sq < b),
+            };
+            if better && d_sq.sqrt() < radius {
+                best = Some((v.obstacle, d_sq));
+            }
+        }
+        best.map(|(o, d_sq)| DiscContact::Overlap {
+            obstacle: o as usize,
+            distance: d_sq.sqrt(),
+        })
+    }
+
+    /// Whether a disc of `radius` (m) at `center` meets an obstacle: its centre on a solid
+    /// side, or an edge nearer than `radius`.
+    pub fn disc_overlaps(&self, center: Vec2, radius: f32) -> bool {
+        self.disc_contact(center, radius).is_some()
+    }
+}
+
+#[cfg(test)]
+mod disc_contact_tests {
+    use super::*;
+    use crate::ObstacleKind;
+
+    fn square(lo: f32, hi: f32) -> Vec<Vec2> {
+        vec![
+            Vec2::new(lo, lo),
+            Vec2::new(hi, lo),
+            Vec2::new(hi, hi),
+            Vec2::new(lo, hi),
+        ]
+    }
+
+    /// The plain answer: every obstacle in index order, every edge.
+    fn brute(set: &ObstacleSet, p: Vec2, r: f32) -> Option<DiscContact> {
+        let polygons: Vec<(ObstacleKind, Vec<Vec2>)> = (0..set.len())
+            .filter_map(|i| set.polygon(i).map(|(k, v)| (k, v.collect())))
+            .collect();
+        for (i, (kind, v)) in polygons.iter().enumerate() {
+            let n = v.len();
+            let inside = n >= 3 && {
+                let mut inside = false;
+                for k in 0..n {
+                    let (a, b) = (v[k], v[(k + n - 1) % n]);
+                    if (a.y > p.y) != (b.y > p.y)
+                        && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x
+                    {
+                        inside = !inside;
+                    }
+                }
+                inside
+            };
+            let walled = match kind {
+                ObstacleKind::Solid => inside,
+                ObstacleKind::Boundary => !inside,
+            };
+            if walled {
+                return Some(DiscContact::Inside { obstacle: i });
+            }
+        }
+        for (i, (_, v)) in polygons.iter().enumerate() {
+            let n = v.len();
+            let d = (0..n)
+                .map(|k| segment_distance_sq(p, v[k], v[(k + 1) % n]))
+                .fold(f32::INFINITY, f32::min)
+                .sqrt();
+            if d < r {
+                return Some(DiscContact::Overlap {
+                    obstacle: i,
+                    distance: d,
+                });
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn contacts_tell_inside_from_overlap_and_lowest_index_wins() {
+        let mut set = ObstacleSet::new();
+        set.add(&square(0.0, 2.0), ObstacleKind::Solid).unwrap();
+        let mut room = square(-10.0, 10.0);
+        room.reverse();
+        set.add(&room, ObstacleKind::Boundary).unwrap();
+        set.add(
+            &[Vec2::new(5.0, -5.0), Vec2::new(5.0, 5.0)],
+            ObstacleKind::Solid,
+        )
+        .unwrap();
+        set.add(&square(1.0, 3.0), ObstacleKind::Solid).unwrap();
+        let inside = |o| Some(DiscContact::Inside { obstacle: o });
+        assert_eq!(set.disc_contact(Vec2::new(1.5, 1.5), 0.3), inside(0));
+        assert_eq!(set.disc_contact(Vec2::new(2.5, 2.5), 0.3), inside(3));
+        assert_eq!(set.disc_contact(Vec2::new(20.0, 0.0), 0.3), inside(1));
+        assert_eq!(
+            set.obstacle_at(Vec2::new(5.0, 0.0)),
+            None,
+            "a wall has no inside"
+        );
+        assert!(matches!(
+            set.disc_contact(Vec2::new(5.2, 0.0), 0.3),
+            Some(DiscContact::Overlap { obstacle: 2, distance }) if (distance - 0.2).abs() < 1e-6
+        ));
+        assert!(matches!(
+            set.disc_contact(Vec2::new(9.9, 0.0), 0.3),
+            Some(DiscContact::Overlap { obstacle: 1, .. })
+        ));
+        assert_eq!(set.disc_contact(Vec2::new(5.3, 0.0), 0.3), None, "touching");
+        assert!(!set.disc_overlaps(Vec2::new(-5.0, -5.0), 0.3));
+        assert!(set.disc_overlaps(Vec2::new(-0.1, 1.0), 0.3));
+    }
+
+    #[test]
+    fn contacts_agree_with_every_obstacle_tried_in_order() {
+        let mut set = ObstacleSet::new();
+        let mut room = square(-20.0, 20.0);
+        room.reverse();
+        set.add(&room, ObstacleKind::Boundary).unwrap();
+        let mut seed = 7u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 40) as f32 / (1u64 << 24) as f32) * 44.0 - 22.0
+        };
+        for _ in 0..40 {
+            let (x, y, s) = (next(), next(), next().abs() / 8.0 + 0.2);
+            set.add(
+                &square(0.0, s)
+                    .iter()
+                    .map(|v| *v + Vec2::new(x, y))
+                    .collect::<Vec<_>>(),
+                ObstacleKind::Solid,
+            )
+            .unwrap();
+        }
+        for _ in 0..2000 {
+            let (p, r) = (Vec2::new(next(), next()), next().abs() / 10.0);
+            assert_eq!(
+                set.disc_contact(p, r),
+                brute(&set, p, r),
+                "at {p} radius {r}"
+            );
+        }
+    }
+}
