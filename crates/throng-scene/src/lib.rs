@@ -207,6 +207,9 @@ pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
 /// Parses and validates a scene from `text`. `origin` names it in errors and gives the
 /// scene its name (the file stem) and [`Scene::source`]; it is not read.
 pub fn parse_str(text: &str, format: Format, origin: &Path) -> Result<Scene, SceneError> {
+    // A leading byte-order mark (some editors write one) is invisible: skipped in every
+    // format, so columns are counted without it.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     match format {
         Format::Toml => {
             let (raw, src) = parse::toml(origin, text)?;

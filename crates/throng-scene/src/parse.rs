@@ -66,13 +66,11 @@ fn json_error(file: &Path, field: &str, e: &serde_json::Error) -> SceneError {
     err
 }
 
-/// Parses a JSON scene. A leading byte-order mark is skipped, as TOML and XML readers do
-/// (editors on some systems write one; it is invisible, so columns are counted without it).
+/// Parses a JSON scene.
 pub(crate) fn json<'t>(
     file: &'t Path,
     text: &'t str,
 ) -> Result<(RawScene, Source<'t>), SceneError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut de = serde_json::Deserializer::from_str(text);
     let raw = serde_path_to_error::deserialize::<_, RawScene>(&mut de)
         .map_err(|e| json_error(file, &field_of(e.path()), e.inner()))?;

@@ -80,6 +80,19 @@ fn a_byte_order_mark_is_accepted_in_every_format() {
             "bom.json",
             r#"{"agents": [{"position": [0, 0], "goal": [1, 0]}]}"#.to_owned(),
         ),
+        (
+            "bom.xml",
+            r#"<SteerBenchTestCase xmlns="http://www.magix.ucla.edu/steerbench">
+  <header> <version>1.0</version> <name>bom</name> </header>
+  <agent> <name>a</name> <initialConditions> <radius>0.5</radius>
+    <position> <x>0</x> <y>0</y> <z>0</z> </position>
+    <direction> <x>1</x> <y>0</y> <z>0</z> </direction> <speed>0</speed> </initialConditions>
+    <goalSequence> <seekStaticTarget> <targetLocation> <x>5</x> <y>0</y> <z>0</z>
+      </targetLocation> <desiredSpeed>1.3</desiredSpeed> </seekStaticTarget> </goalSequence>
+  </agent>
+</SteerBenchTestCase>"#
+                .to_owned(),
+        ),
     ];
     for (name, text) in scenes {
         let path = dir.path().join(name);

@@ -53,8 +53,13 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// Every shipped scene and shared fixture, with its format.
-fn corpus() -> Vec<(String, String, Format)> {
+/// Every shipped scene and shared fixture, with its format (read once).
+fn corpus() -> &'static [(String, String, Format)] {
+    static CORPUS: std::sync::OnceLock<Vec<(String, String, Format)>> = std::sync::OnceLock::new();
+    CORPUS.get_or_init(read_corpus)
+}
+
+fn read_corpus() -> Vec<(String, String, Format)> {
     let mut out = Vec::new();
     for dir in ["scenes", "testdata/scenes"] {
         let mut paths: Vec<PathBuf> = std::fs::read_dir(repo().join(dir))
@@ -193,7 +198,7 @@ proptest! {
 fn the_corpus_loads_unmutated() {
     let corpus = corpus();
     assert!(corpus.len() >= 17, "{} scenes", corpus.len());
-    for (name, text, format) in &corpus {
+    for (name, text, format) in corpus {
         parse_str(text, *format, Path::new(name)).unwrap_or_else(|e| panic!("{e}"));
     }
 }
