@@ -1,62 +1,89 @@
 //! Agent and simulation parameters, with their units and defaults.
 
 use std::fmt;
+use std::ops::RangeInclusive;
 
-/// The parameters of one agent: every per-agent setting, in one place. Every field can be
-/// set per agent; a world's defaults (see
-/// [`World::set_agent_defaults`](crate::World::set_agent_defaults)) apply to agents added
-/// without their own, as RVO2's `setAgentDefaults`. Each field's range is in [`limits`]
-/// and checked by [`AgentParams::validate`].
+/// Calls `$callback! { $($prefix)* ; FIELDS }`, where FIELDS lists every field of
+/// [`AgentParams`] in order, each as `$(#[doc])* name: type = default, range, "unit";`
+/// (`range` an inclusive range of the field's type, `unit` as in [`ParamError::unit`]).
 ///
-/// The defaults are those of RVO2's Circle example, in layer 1, avoiding every layer, with
-/// priority 1.
-///
-/// A new per-agent setting is a field here (with its doc, default and range) and, if the
-/// step reads it, a use in the step: the world stores agents' parameters as they are given,
-/// and scene files take every field by its name.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
-pub struct AgentParams {
-    /// Radius of the agent's disc, m. Default 1.5.
-    pub radius: f32,
-    /// Largest speed the agent may take, m/s. Default 2.
-    pub max_speed: f32,
-    /// Other agents farther than this (centre to centre) are ignored, m. Default 15.
-    pub neighbor_dist: f32,
-    /// At most this many nearest agents are avoided. Default 10.
-    pub max_neighbors: u32,
-    /// How far ahead collisions with agents are avoided, s. Default 10.
-    pub time_horizon: f32,
-    /// How far ahead collisions with obstacles are avoided, s. Default 10.
-    pub time_horizon_obst: f32,
-    /// Avoidance priority (Throng mode): of two agents, the one with the higher priority
-    /// takes the smaller share of the avoidance, `theirs / (mine + theirs)`; an agent of
-    /// priority 0 yields entirely, unless the other is 0 too. Default 1.
-    pub priority: f32,
-    /// Avoidance layers the agent belongs to (a bit set). Default 1. Layers apply in both
-    /// modes (RVO2 has none; with the defaults nothing changes).
-    pub layer: u32,
-    /// Layers the agent avoids: it ignores agents whose layers do not meet this mask.
-    /// Default all.
-    pub avoid_mask: u32,
+/// This list is the one home of the per-agent settings: the struct, its defaults and its
+/// checks are made from it below, and the scene crate makes from it the keys scene files
+/// take, so a new field is one entry here (and its use in the step).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! agent_param_fields {
+    ($callback:ident { $($prefix:tt)* }) => {
+        $callback! { $($prefix)* ;
+            /// Radius of the agent's disc, m. Default 1.5.
+            radius: f32 = 1.5, $crate::limits::RADIUS, "m";
+            /// Largest speed the agent may take, m/s. Default 2.
+            max_speed: f32 = 2.0, $crate::limits::SPEED, "m/s";
+            /// Other agents farther than this (centre to centre) are ignored, m. Default 15.
+            neighbor_dist: f32 = 15.0, $crate::limits::NEIGHBOR_DIST, "m";
+            /// At most this many nearest agents are avoided. Default 10.
+            max_neighbors: u32 = 10, $crate::limits::MAX_NEIGHBORS, "";
+            /// How far ahead collisions with agents are avoided, s. Default 10.
+            time_horizon: f32 = 10.0, $crate::limits::TIME_HORIZON, "s";
+            /// How far ahead collisions with obstacles are avoided, s. Default 10.
+            time_horizon_obst: f32 = 10.0, $crate::limits::TIME_HORIZON, "s";
+            /// Avoidance priority (Throng mode): of two agents, the one with the higher
+            /// priority takes the smaller share of the avoidance, `theirs / (mine + theirs)`;
+            /// an agent of priority 0 yields entirely, unless the other is 0 too. Default 1.
+            priority: f32 = 1.0, $crate::limits::PRIORITY, "";
+            /// Avoidance layers the agent belongs to (a bit set). Default 1. Layers apply in
+            /// both modes (RVO2 has none; with the defaults nothing changes).
+            layer: u32 = 1, 0..=u32::MAX, "";
+            /// Layers the agent avoids: it ignores agents whose layers do not meet this mask.
+            /// Default all.
+            avoid_mask: u32 = u32::MAX, 0..=u32::MAX, "";
+        }
+    };
 }
 
-impl AgentParams {
-    /// The agents of RVO2's Circle example (and the defaults): radius 1.5 m, max speed
-    /// 2 m/s, neighbour distance 15 m, 10 neighbours, time horizons 10 s.
-    pub const RVO2_CIRCLE: AgentParams = AgentParams {
-        radius: 1.5,
-        max_speed: 2.0,
-        neighbor_dist: 15.0,
-        max_neighbors: 10,
-        time_horizon: 10.0,
-        time_horizon_obst: 10.0,
-        priority: 1.0,
-        layer: 1,
-        avoid_mask: u32::MAX,
-    };
+/// Makes [`AgentParams`], its defaults and its checks from [`agent_param_fields!`].
+macro_rules! define_agent_params {
+    ( ; $( $(#[$doc:meta])* $name:ident : $ty:ty = $default:expr, $range:expr, $unit:literal; )* ) => {
+        /// The parameters of one agent: every per-agent setting, in one place. Every field
+        /// can be set per agent; a world's defaults (see
+        /// [`World::set_agent_defaults`](crate::World::set_agent_defaults)) apply to agents
+        /// added without their own, as RVO2's `setAgentDefaults`. Each field's range is in
+        /// [`limits`] and checked by [`AgentParams::validate`].
+        ///
+        /// The defaults are those of RVO2's Circle example, in layer 1, avoiding every
+        /// layer, with priority 1.
+        ///
+        /// A new per-agent setting is one entry, with its doc, default, range and unit, in
+        /// the list these fields are made from (`agent_param_fields!` in `params.rs`) and,
+        /// if the step reads it, a use in the step: the world stores agents' parameters as
+        /// they are given, and scene files take every field by its name.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+        #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+        pub struct AgentParams {
+            $( $(#[$doc])* pub $name: $ty, )*
+        }
 
+        impl AgentParams {
+            /// The agents of RVO2's Circle example (and the defaults): radius 1.5 m, max
+            /// speed 2 m/s, neighbour distance 15 m, 10 neighbours, time horizons 10 s.
+            pub const RVO2_CIRCLE: AgentParams = AgentParams { $( $name: $default, )* };
+
+            /// The name of every field, in order, as scene files spell them.
+            pub const FIELDS: &'static [&'static str] = &[ $( stringify!($name), )* ];
+
+            /// Checks every field against its permitted range ([`limits`]).
+            pub fn validate(&self) -> Result<(), ParamError> {
+                $( Ranged::check_range(self.$name, stringify!($name), $range, $unit)?; )*
+                Ok(())
+            }
+        }
+    };
+}
+
+agent_param_fields!(define_agent_params {});
+
+impl AgentParams {
     /// The agents of RVO2's Blocks example: radius 2 m, max speed 2 m/s, neighbour
     /// distance 15 m, 10 neighbours, time horizons 5 s.
     pub const RVO2_BLOCKS: AgentParams = AgentParams {
@@ -152,7 +179,7 @@ impl std::error::Error for ParamError {}
 pub(crate) fn check(
     field: &'static str,
     value: f32,
-    range: std::ops::RangeInclusive<f32>,
+    range: RangeInclusive<f32>,
     unit: &'static str,
 ) -> Result<(), ParamError> {
     if range.contains(&value) {
@@ -168,35 +195,46 @@ pub(crate) fn check(
     }
 }
 
-impl AgentParams {
-    /// Checks every field against its permitted range ([`limits`]).
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check("radius", self.radius, limits::RADIUS, "m")?;
-        check("max_speed", self.max_speed, limits::SPEED, "m/s")?;
-        check(
-            "neighbor_dist",
-            self.neighbor_dist,
-            limits::NEIGHBOR_DIST,
-            "m",
-        )?;
-        if !limits::MAX_NEIGHBORS.contains(&self.max_neighbors) {
-            return Err(ParamError {
-                field: "max_neighbors",
-                value: self.max_neighbors as f32,
-                min: *limits::MAX_NEIGHBORS.start() as f32,
-                max: *limits::MAX_NEIGHBORS.end() as f32,
-                unit: "",
-            });
+/// A parameter type whose values are checked against an inclusive range.
+trait Ranged: Copy {
+    /// `Ok` when `self` lies in `range` (so never for NaN).
+    fn check_range(
+        self,
+        field: &'static str,
+        range: RangeInclusive<Self>,
+        unit: &'static str,
+    ) -> Result<(), ParamError>;
+}
+
+impl Ranged for f32 {
+    fn check_range(
+        self,
+        field: &'static str,
+        range: RangeInclusive<f32>,
+        unit: &'static str,
+    ) -> Result<(), ParamError> {
+        check(field, self, range, unit)
+    }
+}
+
+impl Ranged for u32 {
+    fn check_range(
+        self,
+        field: &'static str,
+        range: RangeInclusive<u32>,
+        unit: &'static str,
+    ) -> Result<(), ParamError> {
+        if range.contains(&self) {
+            Ok(())
+        } else {
+            Err(ParamError {
+                field,
+                value: self as f32,
+                min: *range.start() as f32,
+                max: *range.end() as f32,
+                unit,
+            })
         }
-        check("time_horizon", self.time_horizon, limits::TIME_HORIZON, "s")?;
-        check(
-            "time_horizon_obst",
-            self.time_horizon_obst,
-            limits::TIME_HORIZON,
-            "s",
-        )?;
-        check("priority", self.priority, limits::PRIORITY, "")?;
-        Ok(())
     }
 }
 

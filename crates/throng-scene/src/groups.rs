@@ -20,7 +20,7 @@ pub(crate) fn check_shape(
 ) -> Result<(), SceneError> {
     let set: [(&str, bool); 10] = [
         ("center", g.center.is_some()),
-        ("radius", g.radius.is_some()),
+        ("radius", g.circle_radius.is_some()),
         ("count", g.count.is_some()),
         ("origin", g.origin.is_some()),
         ("columns", g.columns.is_some()),
@@ -195,7 +195,7 @@ pub(crate) fn expand(
     };
     match g.kind {
         GroupKind::Circle => {
-            let radius = req(r, &path, g, "radius", g.radius)?;
+            let radius = req(r, &path, g, "radius", g.circle_radius)?;
             r.number(&at("radius"), radius, &limits::POSITIVE_LENGTH)?;
             let center = req(r, &path, g, "center", center)?;
             for p in generators::circle(center, radius, count as u32) {

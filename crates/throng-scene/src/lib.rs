@@ -67,6 +67,8 @@
 //!   "next" | "remove"` (stop), `priority` (1: of two agents the higher takes the smaller
 //!   share of the avoidance), `layer` (1, a bit set) and `avoid_mask` (all layers: agents
 //!   in none of them are walked through). The built-in values are RVO2's Circle example's.
+//!   Every field of [`AgentParams`] is an agent field by its own name (the list is
+//!   [`AgentParams::FIELDS`]); the other four describe the agent's plan.
 //! - `[[agents]]`: `position = [x, y]` and `goal` (one goal) or `goals` (visited in order;
 //!   `goals = []` stands still), plus any agent field. A goal is `[x, y]`,
 //!   `{ circle = { center = [x, y], radius = r } }` or `{ rect = { min = [x, y], max = [x, y] } }`.
@@ -124,6 +126,8 @@
 
 #![warn(missing_docs)]
 
+#[macro_use]
+mod agent_fields;
 mod error;
 mod generators;
 mod groups;

@@ -44,7 +44,7 @@ pub(crate) struct Limit {
 
 impl Limit {
     /// One of the world's inclusive ranges.
-    const fn of(range: RangeInclusive<f32>, unit: &'static str) -> Limit {
+    pub(crate) const fn of(range: RangeInclusive<f32>, unit: &'static str) -> Limit {
         Limit {
             min: *range.start(),
             min_open: false,
@@ -64,8 +64,6 @@ pub(crate) const NEIGHBOR_DIST: Limit = Limit::of(core::NEIGHBOR_DIST, "m");
 pub(crate) const TIME_HORIZON: Limit = Limit::of(core::TIME_HORIZON, "s");
 /// The time step, s.
 pub(crate) const TIME_STEP: Limit = Limit::of(core::TIME_STEP, "s");
-/// An avoidance priority.
-pub(crate) const PRIORITY: Limit = Limit::of(core::PRIORITY, "");
 /// A length that may be 0 (goal radius, jitter), m.
 pub(crate) const LENGTH: Limit = Limit {
     min: 0.0,

@@ -1,14 +1,13 @@
 //! From the file schema to a [`Scene`]: defaults merged into every agent, generators
 //! expanded, and every value, obstacle and start position checked.
 
+use crate::agent_fields::AgentFields;
 use crate::error::SceneError;
 use crate::groups;
 use crate::limits::{self, Limit};
 use crate::locate::Source;
 use crate::scene::{AgentSpec, ObstacleSpec, Release, Scene, Simulation, SpawnerSpec};
-use crate::schema::{
-    AgentFields, GoalDef, RawAgent, RawDefaults, RawGroup, RawScene, RawSpawner, P2,
-};
+use crate::schema::{GoalDef, RawAgent, RawDefaults, RawGroup, RawScene, RawSpawner, P2};
 use crate::validate::{check_polygon, obstacle_set, Placer, MAX_AGENTS};
 use std::path::Path;
 use throng_core::glam::Vec2;
@@ -17,28 +16,6 @@ use throng_nav::{AgentPlan, Goal, Navigation, OnArrival};
 
 /// Most attempts to find a free spot for one randomly placed agent.
 pub(crate) const PLACEMENT_TRIES: u32 = 1000;
-
-/// The built-in agent defaults: RVO2's Circle example (radius 1.5 m, max_speed 2 m/s,
-/// pref_speed 1 m/s, neighbor_dist 15 m, 10 neighbours, horizons 10 s); the goal radius
-/// defaults to the agent's radius.
-fn builtin() -> AgentFields {
-    let p = AgentParams::default();
-    AgentFields {
-        radius: Some(p.radius),
-        max_speed: Some(p.max_speed),
-        pref_speed: Some(1.0),
-        neighbor_dist: Some(p.neighbor_dist),
-        max_neighbors: Some(p.max_neighbors),
-        time_horizon: Some(p.time_horizon),
-        time_horizon_obst: Some(p.time_horizon_obst),
-        goal_radius: None,
-        navigation: Some(Navigation::Direct),
-        on_arrival: Some(OnArrival::Stop),
-        priority: None,
-        layer: None,
-        avoid_mask: None,
-    }
-}
 
 /// What an agent of a resolved entry is, short of where it starts and where it goes.
 #[derive(Clone, Copy, Debug)]
@@ -51,25 +28,15 @@ pub(crate) struct Kind {
 }
 
 impl Kind {
-    /// `fields` over the built-in defaults.
-    pub fn from_fields(fields: AgentFields) -> Kind {
-        let f = fields.over(builtin());
-        let b = AgentParams::default();
-        let radius = f.radius.unwrap_or(b.radius);
+    /// `fields` over the built-in defaults: RVO2's Circle example for the avoidance
+    /// ([`AgentParams::default`]), 1 m/s walking, direct to a goal, which counts as
+    /// reached within the agent's radius, stopping there.
+    pub fn from_fields(f: AgentFields) -> Kind {
+        let params = f.params();
         Kind {
-            params: AgentParams {
-                radius,
-                max_speed: f.max_speed.unwrap_or(b.max_speed),
-                neighbor_dist: f.neighbor_dist.unwrap_or(b.neighbor_dist),
-                max_neighbors: f.max_neighbors.unwrap_or(b.max_neighbors),
-                time_horizon: f.time_horizon.unwrap_or(b.time_horizon),
-                time_horizon_obst: f.time_horizon_obst.unwrap_or(b.time_horizon_obst),
-                priority: f.priority.unwrap_or(b.priority),
-                layer: f.layer.unwrap_or(b.layer),
-                avoid_mask: f.avoid_mask.unwrap_or(b.avoid_mask),
-            },
+            params,
             pref_speed: f.pref_speed.unwrap_or(1.0),
-            goal_radius: f.goal_radius.unwrap_or(radius),
+            goal_radius: f.goal_radius.unwrap_or(params.radius),
             navigation: f.navigation.unwrap_or_default(),
             on_arrival: f.on_arrival.unwrap_or_default(),
         }
@@ -156,48 +123,22 @@ impl Resolver<'_, '_> {
         limits::check_point(p, self.src.written(path), coordinates).map_err(|m| self.err(path, m))
     }
 
-    /// Checks a whole number at `path` against `max`, inclusive.
-    fn count(&self, path: &str, v: Option<u32>, max: u32) -> Result<(), SceneError> {
-        match v {
-            Some(v) if v > max => Err(self.err(path, format!("must be at most {max}, got {v}"))),
-            _ => Ok(()),
-        }
-    }
-
-    /// Checks the agent fields set in one table (`prefix` is its path).
+    /// Checks the agent fields set in one table (`prefix` is its path, `radius_key` the
+    /// key of its agents' radius).
     fn check_fields(
         &self,
         prefix: &str,
         f: &AgentFields,
-        radius_key: &str,
+        radius_key: &'static str,
     ) -> Result<(), SceneError> {
-        let at = |key: &str| {
+        f.check(self, |key| {
+            let key = if key == "radius" { radius_key } else { key };
             if prefix.is_empty() {
                 key.to_string()
             } else {
                 format!("{prefix}.{key}")
             }
-        };
-        let numbers = [
-            (radius_key, f.radius, &limits::RADIUS),
-            ("max_speed", f.max_speed, &limits::SPEED),
-            ("pref_speed", f.pref_speed, &limits::SPEED),
-            ("neighbor_dist", f.neighbor_dist, &limits::NEIGHBOR_DIST),
-            ("time_horizon", f.time_horizon, &limits::TIME_HORIZON),
-            (
-                "time_horizon_obst",
-                f.time_horizon_obst,
-                &limits::TIME_HORIZON,
-            ),
-            ("goal_radius", f.goal_radius, &limits::LENGTH),
-            ("priority", f.priority, &limits::PRIORITY),
-        ];
-        for (key, v, limit) in numbers {
-            if let Some(v) = v {
-                self.number(&at(key), v, limit)?;
-            }
-        }
-        self.count(&at("max_neighbors"), f.max_neighbors, limits::MAX_NEIGHBORS)
+        })
     }
 
     /// The kind of agent an entry makes: its own fields over `[defaults]`.

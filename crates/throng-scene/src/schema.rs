@@ -7,7 +7,7 @@ use serde::Deserialize;
 use std::fmt;
 use throng_core::glam::Vec2;
 use throng_core::ObstacleKind;
-use throng_nav::{Goal, Navigation, OnArrival};
+use throng_nav::Goal;
 
 use crate::scene::Stop;
 
@@ -120,97 +120,6 @@ impl<'de> Deserialize<'de> for GoalDef {
     }
 }
 
-/// Per-agent settings that `[defaults]`, agents, groups and spawners may each set.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct AgentFields {
-    pub radius: Option<f32>,
-    pub max_speed: Option<f32>,
-    pub pref_speed: Option<f32>,
-    pub neighbor_dist: Option<f32>,
-    pub max_neighbors: Option<u32>,
-    pub time_horizon: Option<f32>,
-    pub time_horizon_obst: Option<f32>,
-    pub goal_radius: Option<f32>,
-    pub navigation: Option<Navigation>,
-    pub on_arrival: Option<OnArrival>,
-    pub priority: Option<f32>,
-    pub layer: Option<u32>,
-    pub avoid_mask: Option<u32>,
-}
-
-impl AgentFields {
-    /// `self` where set, `base` elsewhere.
-    pub fn over(self, base: AgentFields) -> AgentFields {
-        AgentFields {
-            radius: self.radius.or(base.radius),
-            max_speed: self.max_speed.or(base.max_speed),
-            pref_speed: self.pref_speed.or(base.pref_speed),
-            neighbor_dist: self.neighbor_dist.or(base.neighbor_dist),
-            max_neighbors: self.max_neighbors.or(base.max_neighbors),
-            time_horizon: self.time_horizon.or(base.time_horizon),
-            time_horizon_obst: self.time_horizon_obst.or(base.time_horizon_obst),
-            goal_radius: self.goal_radius.or(base.goal_radius),
-            navigation: self.navigation.or(base.navigation),
-            on_arrival: self.on_arrival.or(base.on_arrival),
-            priority: self.priority.or(base.priority),
-            layer: self.layer.or(base.layer),
-            avoid_mask: self.avoid_mask.or(base.avoid_mask),
-        }
-    }
-}
-
-/// Declares a file table that also takes every agent field; `$radius` names the key of the
-/// agent radius (`radius`, or `agent_radius` in groups, where `radius` is the circle's).
-macro_rules! with_agent_fields {
-    ($radius:ident; $(#[$m:meta])* pub(crate) struct $name:ident {
-        $($(#[$fm:meta])* pub $f:ident : $t:ty,)*
-    }) => {
-        $(#[$m])*
-        #[derive(Debug, Deserialize)]
-        #[serde(deny_unknown_fields)]
-        pub(crate) struct $name {
-            $($(#[$fm])* pub $f: $t,)*
-            pub $radius: Option<f32>,
-            pub max_speed: Option<f32>,
-            pub pref_speed: Option<f32>,
-            pub neighbor_dist: Option<f32>,
-            pub max_neighbors: Option<u32>,
-            pub time_horizon: Option<f32>,
-            pub time_horizon_obst: Option<f32>,
-            pub goal_radius: Option<f32>,
-            pub navigation: Option<Navigation>,
-            pub on_arrival: Option<OnArrival>,
-            pub priority: Option<f32>,
-            pub layer: Option<u32>,
-            pub avoid_mask: Option<u32>,
-        }
-
-        impl $name {
-            /// The agent fields set in this table.
-            pub fn agent_fields(&self) -> AgentFields {
-                AgentFields {
-                    radius: self.$radius,
-                    max_speed: self.max_speed,
-                    pref_speed: self.pref_speed,
-                    neighbor_dist: self.neighbor_dist,
-                    max_neighbors: self.max_neighbors,
-                    time_horizon: self.time_horizon,
-                    time_horizon_obst: self.time_horizon_obst,
-                    goal_radius: self.goal_radius,
-                    navigation: self.navigation,
-                    on_arrival: self.on_arrival,
-                    priority: self.priority,
-                    layer: self.layer,
-                    avoid_mask: self.avoid_mask,
-                }
-            }
-
-            /// The key under which the agent radius is given in this table.
-            pub const RADIUS_KEY: &'static str = stringify!($radius);
-        }
-    };
-}
-
 /// A whole scene file.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -242,13 +151,13 @@ pub(crate) struct RawSimulation {
     pub nav_memory_mib: Option<u64>,
 }
 
-with_agent_fields! { radius;
+with_agent_fields! { "radius";
     /// `[defaults]`.
     #[derive(Default)]
     pub(crate) struct RawDefaults {}
 }
 
-with_agent_fields! { radius;
+with_agent_fields! { "radius";
     /// One `[[agents]]` entry.
     pub(crate) struct RawAgent {
         pub position: P2,
@@ -279,12 +188,14 @@ impl GroupKind {
     }
 }
 
-with_agent_fields! { agent_radius;
+with_agent_fields! { "agent_radius";
     /// One `[[groups]]` entry; which fields apply depends on `kind`.
     pub(crate) struct RawGroup {
         pub kind: GroupKind,
         pub center: Option<P2>,
-        pub radius: Option<f32>,
+        /// The circle's radius, m (the agents' is `agent_radius`).
+        #[serde(rename = "radius")]
+        pub circle_radius: Option<f32>,
         pub count: Option<u32>,
         pub origin: Option<P2>,
         pub columns: Option<u32>,
@@ -308,7 +219,7 @@ pub(crate) struct RawObstacle {
     pub kind: Option<ObstacleKind>,
 }
 
-with_agent_fields! { radius;
+with_agent_fields! { "radius";
     /// One `[[spawners]]` entry.
     pub(crate) struct RawSpawner {
         pub region: GoalDef,
