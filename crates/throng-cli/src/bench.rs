@@ -224,7 +224,7 @@ fn subject(args: &BenchArgs) -> Result<(String, Subject), CliError> {
             )))
         }
         file => {
-            let scene = throng_scene::load(file)?;
+            let scene = crate::cli::load_scene(Path::new(file))?;
             let options = RunOptions {
                 steps: Some(args.warmup.saturating_add(args.steps)),
                 // The benchmark's own pool, installed around the whole measurement.

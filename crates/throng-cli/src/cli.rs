@@ -230,7 +230,7 @@ pub fn main_with(args: impl IntoIterator<Item = OsString>) -> i32 {
 
 /// `throng validate`: load and build the scene, estimate what a run would write, print it.
 pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
-    let scene = throng_scene::load(&args.scene)?;
+    let scene = load_scene(&args.scene)?;
     // Building the world is the last check of a scene.
     let sim = Simulation::with_options(&scene, run_options(&args.record, None))?;
     let estimate = SizeEstimate::new(&scene, sim.step_limit(), args.record.record_every);
@@ -286,15 +286,22 @@ pub fn default_out_dir(scene_name: &str) -> PathBuf {
     Path::new("out").join(name)
 }
 
+/// Loads a scene file and prints its warnings on stderr: `validate`, `run` and `bench`
+/// warn alike.
+pub(crate) fn load_scene(path: &Path) -> Result<throng_scene::Scene, CliError> {
+    let scene = throng_scene::load(path)?;
+    for warning in &scene.warnings {
+        eprintln!("warning: {}: {warning}", scene.source.display());
+    }
+    Ok(scene)
+}
+
 /// `throng run`.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     // From here on Ctrl-C stops the run between two steps instead of killing the process.
     let signals =
         Signals::install().map_err(|e| CliError::Run(format!("cannot handle Ctrl-C: {e}")))?;
-    let scene = throng_scene::load(&args.scene)?;
-    for warning in &scene.warnings {
-        eprintln!("warning: {}: {warning}", scene.source.display());
-    }
+    let scene = load_scene(&args.scene)?;
     let options = run_options(&args.record, capped_threads(args.threads));
     let mut sim = Simulation::with_options(&scene, options)?;
     let estimate = SizeEstimate::new(&scene, sim.step_limit(), args.record.record_every);

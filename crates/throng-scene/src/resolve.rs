@@ -549,6 +549,13 @@ pub(crate) fn resolve(raw: RawScene, src: &Source<'_>, origin: &Path) -> Result<
         &spawners,
         |path, message| r.err(path, message),
     )?;
+    r.warnings.extend(crate::targets::unreachable_warnings(
+        crowd.placer.obstacles(),
+        &raw,
+        &crowd.agents,
+        &group_summaries,
+        &spawners,
+    ));
 
     if crowd.agents.is_empty() && spawners.is_empty() {
         return Err(SceneError::new(

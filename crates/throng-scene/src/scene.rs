@@ -27,7 +27,8 @@ pub struct Scene {
     /// Which ids each generator produced (`[[groups]]`, or a SteerSuite `agentRegion`).
     pub groups: Vec<GroupSummary>,
     /// Things the file asks for that Throng approximates or ignores (for example a SteerSuite
-    /// goal type without a Throng equivalent). Empty for most scenes.
+    /// goal type without a Throng equivalent), and goals that no way wide enough for their
+    /// agents leads to. Empty for most scenes.
     pub warnings: Vec<String>,
 }
 

@@ -7,8 +7,10 @@
 //! alone.
 
 use crate::error::SceneError;
+use crate::reach::Reach;
 use crate::scene::{AgentSpec, GroupSummary, ObstacleSpec, SpawnerSpec};
 use crate::schema::RawScene;
+use throng_core::glam::Vec2;
 use throng_core::{ObstacleKind, ObstacleSet};
 use throng_nav::Goal;
 
@@ -23,9 +25,9 @@ fn blocking(set: &ObstacleSet, goal: &Goal) -> Option<usize> {
     (set.distance_to_edges_near(center, reach) > reach).then_some(k)
 }
 
-/// Where `goal` lies, in words, against obstacle `k`.
-fn where_it_lies(what: &str, goal: &Goal, k: usize, obstacles: &[ObstacleSpec]) -> String {
-    let at = match *goal {
+/// `goal` in words: a point, or the circle or rectangle.
+fn describe(goal: &Goal) -> String {
+    match *goal {
         Goal::Point(p) => format!("({}, {})", p.x, p.y),
         Goal::Circle { center, radius } => {
             format!(
@@ -37,7 +39,12 @@ fn where_it_lies(what: &str, goal: &Goal, k: usize, obstacles: &[ObstacleSpec]) 
             "the rectangle from ({}, {}) to ({}, {})",
             min.x, min.y, max.x, max.y
         ),
-    };
+    }
+}
+
+/// Where `goal` lies, in words, against obstacle `k`.
+fn where_it_lies(what: &str, goal: &Goal, k: usize, obstacles: &[ObstacleSpec]) -> String {
+    let at = describe(goal);
     let side = match obstacles.get(k).map(|o| o.kind) {
         Some(ObstacleKind::Boundary) => "outside the enclosing boundary",
         _ => "inside the solid",
@@ -63,6 +70,40 @@ fn goal_key(prefix: &str, goal: bool, goals: bool, offset: bool, mirror: bool, k
     }
 }
 
+/// The path in the file of goal `k` of agent `a`: the key of its entry that gave it.
+fn agent_goal_path(raw: &RawScene, groups: &[GroupSummary], a: &AgentSpec, k: usize) -> String {
+    match (a.id as usize).checked_sub(raw.agents.len()) {
+        None => {
+            let r = &raw.agents[a.id as usize];
+            let p = format!("agents[{}]", a.id);
+            goal_key(&p, r.goal.is_some(), r.goals.is_some(), false, false, k)
+        }
+        Some(_) => match groups.iter().position(|g| g.ids.contains(&a.id)) {
+            Some(g) if g < raw.groups.len() => {
+                let r = &raw.groups[g];
+                let p = format!("groups[{g}]");
+                let (offset, mirror) = (r.goal_offset.is_some(), r.mirror_goal.is_some());
+                let (goal, goals) = (r.goal.is_some(), r.goals.is_some());
+                goal_key(&p, goal, goals, offset, mirror, k)
+            }
+            _ => format!("agent {}", a.id),
+        },
+    }
+}
+
+/// The path in the file of goal `k` of spawner `i`.
+fn spawner_goal_path(raw: &RawScene, i: usize, k: usize) -> String {
+    let r = raw.spawners.get(i);
+    goal_key(
+        &format!("spawners[{i}]"),
+        r.is_some_and(|r| r.goal.is_some()),
+        r.is_some_and(|r| r.goals.is_some()),
+        false,
+        false,
+        k,
+    )
+}
+
 /// Refuses the first goal or spawner region that can never be reached; `err` places an
 /// error at a field path.
 pub(crate) fn check(
@@ -82,23 +123,7 @@ pub(crate) fn check(
             let Some(b) = blocking(set, goal) else {
                 continue;
             };
-            let path = match (a.id as usize).checked_sub(raw.agents.len()) {
-                None => {
-                    let r = &raw.agents[a.id as usize];
-                    let p = format!("agents[{}]", a.id);
-                    goal_key(&p, r.goal.is_some(), r.goals.is_some(), false, false, k)
-                }
-                Some(_) => match groups.iter().position(|g| g.ids.contains(&a.id)) {
-                    Some(g) if g < raw.groups.len() => {
-                        let r = &raw.groups[g];
-                        let p = format!("groups[{g}]");
-                        let (offset, mirror) = (r.goal_offset.is_some(), r.mirror_goal.is_some());
-                        let (goal, goals) = (r.goal.is_some(), r.goals.is_some());
-                        goal_key(&p, goal, goals, offset, mirror, k)
-                    }
-                    _ => format!("agent {}", a.id),
-                },
-            };
+            let path = agent_goal_path(raw, groups, a, k);
             let what = format!("agent {}'s goal", a.id);
             return Err(err(&path, where_it_lies(&what, goal, b, obstacles)));
         }
@@ -112,19 +137,125 @@ pub(crate) fn check(
         }
         for (k, goal) in s.plan.goals.iter().enumerate() {
             if let Some(b) = blocking(set, goal) {
-                let r = raw.spawners.get(i);
-                let path = goal_key(
-                    &p,
-                    r.is_some_and(|r| r.goal.is_some()),
-                    r.is_some_and(|r| r.goals.is_some()),
-                    false,
-                    false,
-                    k,
-                );
+                let path = spawner_goal_path(raw, i, k);
                 let what = "the spawner's goal";
                 return Err(err(&path, where_it_lies(what, goal, b, obstacles)));
             }
         }
     }
     Ok(())
+}
+
+/// The unreachable goals of one entry, gathered for one warning.
+struct Unreached {
+    path: String,
+    agents: u32,
+    first: String,
+}
+
+/// Warns of every goal that lies in free space but where no agent of its entry can go: the
+/// goal is walled off from where they start, or reached only through gaps narrower than
+/// they are (see [`crate::reach`], which never calls a reachable goal unreachable). One
+/// warning per goal key of an entry, saying how many agents it strands.
+pub(crate) fn unreachable_warnings(
+    set: &ObstacleSet,
+    raw: &RawScene,
+    agents: &[AgentSpec],
+    groups: &[GroupSummary],
+    spawners: &[SpawnerSpec],
+) -> Vec<String> {
+    let radii = agents
+        .iter()
+        .map(|a| a.params.radius)
+        .chain(spawners.iter().map(|s| s.params.radius));
+    let (smallest, largest) = radii.fold((f32::INFINITY, 0.0f32), |(lo, hi), r| {
+        (lo.min(r), hi.max(r))
+    });
+    let Some(mut reach) =
+        extent(agents, spawners).and_then(|(min, max)| Reach::new(set, min, max, smallest))
+    else {
+        return Vec::new();
+    };
+    let mut found: Vec<Unreached> = Vec::new();
+    let mut note =
+        |path: String, what: String, agents: u32| match found.iter_mut().find(|u| u.path == path) {
+            Some(u) => u.agents += agents,
+            None => found.push(Unreached {
+                path,
+                agents,
+                first: what,
+            }),
+        };
+    for a in agents {
+        if a.plan.goals.is_empty() {
+            continue;
+        }
+        let Some(piece) = reach.start_piece(a.position) else {
+            continue;
+        };
+        for (k, goal) in a.plan.goals.iter().enumerate() {
+            if !reach.reaches(&[piece], goal, a.plan.goal_radius) {
+                let what = format!("agent {}'s goal {}", a.id, describe(goal));
+                note(agent_goal_path(raw, groups, a, k), what, 1);
+            }
+        }
+    }
+    for (i, s) in spawners.iter().enumerate() {
+        let pieces = reach.pieces_in(&s.region);
+        if pieces.is_empty() {
+            continue;
+        }
+        for (k, goal) in s.plan.goals.iter().enumerate() {
+            if !reach.reaches(&pieces, goal, s.plan.goal_radius) {
+                let what = format!("the spawner's goal {}", describe(goal));
+                note(spawner_goal_path(raw, i, k), what, s.count);
+            }
+        }
+    }
+    let radius = if smallest < largest {
+        format!("{smallest} m, the scene's smallest")
+    } else {
+        format!("{smallest} m")
+    };
+    found
+        .into_iter()
+        .map(|u| {
+            let who = if u.agents == 1 {
+                "1 agent".to_owned()
+            } else {
+                format!("{} agents", u.agents)
+            };
+            format!(
+                "{}: {} ({who}) can never be reached: no way through the free space wide \
+                 enough for an agent of radius {radius} leads there from where the agents \
+                 start (it is walled off, or only gaps narrower than an agent lead in)",
+                u.path, u.first
+            )
+        })
+        .collect()
+}
+
+/// The box round every start, spawner region and goal, m; `None` without agents.
+fn extent(agents: &[AgentSpec], spawners: &[SpawnerSpec]) -> Option<(Vec2, Vec2)> {
+    let point = |p: Vec2| (p, p);
+    let boxes = agents
+        .iter()
+        .flat_map(|a| std::iter::once(point(a.position)).chain(a.plan.goals.iter().map(goal_box)))
+        .chain(spawners.iter().flat_map(|s| {
+            std::iter::once(goal_box(&s.region)).chain(s.plan.goals.iter().map(goal_box))
+        }));
+    let (lo, hi) = boxes.fold(
+        (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY)),
+        |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
+    );
+    (lo.x <= hi.x && lo.y <= hi.y).then_some((lo, hi))
+}
+
+/// The box round `goal`, m.
+fn goal_box(goal: &Goal) -> (Vec2, Vec2) {
+    match *goal {
+        Goal::Point(p) => (p, p),
+        Goal::Circle { center, radius } => (center - radius, center + radius),
+        Goal::Rect { min, max } => (min, max),
+    }
 }

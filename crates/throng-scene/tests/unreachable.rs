@@ -1,6 +1,7 @@
 //! Goals and spawner regions that can never be reached (wholly inside a solid, or outside
 //! the enclosing boundary) are refused where the file writes them, naming the obstacle; a
-//! region that an edge cuts is partly free and accepted.
+//! region that an edge cuts is partly free and accepted. Goals in free space that no way
+//! wide enough for the agents leads to are warned of, and goals that one does are not.
 
 use std::path::Path;
 use throng_scene::{parse_str, Format};
@@ -22,9 +23,11 @@ fn refused(entries: &str) -> String {
         .to_string()
 }
 
-fn loads(entries: &str) {
+fn loads(entries: &str) -> Vec<String> {
     let text = format!("{WORLD}{entries}");
-    parse_str(&text, Format::Toml, Path::new("goals.toml")).unwrap_or_else(|e| panic!("{e}"));
+    parse_str(&text, Format::Toml, Path::new("goals.toml"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .warnings
 }
 
 #[test]
@@ -77,4 +80,97 @@ fn a_region_wholly_blocked_is_refused_and_one_cut_by_an_edge_is_not() {
         "[[spawners]]\nregion = { rect = { min = [-1, -1], max = [1, 1] } }\ncount = 3\n\
          rate = 1\ngoal = [5, 5]\n",
     );
+}
+
+/// A room of 20 m by 20 m split by a wall at x = 5 with a door of `door` m round y = 0,
+/// and a closed pocket (a square of thin walls round (-10, 10)).
+fn split_room(door: f32, entries: &str) -> Result<Vec<String>, String> {
+    let (lo, hi) = (-door / 2.0, door / 2.0);
+    let text = format!(
+        r#"
+[simulation]
+allow_overlap = true
+[defaults]
+radius = 0.4
+goal_radius = 0.2
+[[obstacles]]
+kind = "boundary"
+vertices = [[-15, -15], [-15, 15], [15, 15], [15, -15]]
+[[obstacles]]
+vertices = [[4.9, -15], [5.1, -15], [5.1, {lo}], [4.9, {lo}]]
+[[obstacles]]
+vertices = [[4.9, {hi}], [5.1, {hi}], [5.1, 15], [4.9, 15]]
+[[obstacles]]
+vertices = [[-12, 8], [-8, 8]]
+[[obstacles]]
+vertices = [[-8, 8], [-8, 12]]
+[[obstacles]]
+vertices = [[-8, 12], [-12, 12]]
+[[obstacles]]
+vertices = [[-12, 12], [-12, 8]]
+{entries}"#
+    );
+    parse_str(&text, Format::Toml, Path::new("room.toml"))
+        .map(|s| s.warnings)
+        .map_err(|e| e.to_string())
+}
+
+#[test]
+fn a_goal_walled_off_from_the_start_is_warned_of() {
+    let w = split_room(
+        2.0,
+        "[[agents]]\nposition = [0, 0]\ngoals = [[10, 0], [-10, 10]]\n",
+    )
+    .unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].starts_with("agents[0].goals[1]: agent 0's goal (-10, 10)"),
+        "{w:?}"
+    );
+    assert!(w[0].contains("can never be reached"), "{w:?}");
+    assert!(w[0].contains("radius 0.4 m"), "{w:?}");
+    // The agent that starts inside the pocket can reach its goal there, and nothing else.
+    let w = split_room(
+        2.0,
+        "[[agents]]\nposition = [-10, 10]\ngoals = [[-9, 9], [0, 0]]\n",
+    )
+    .unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].starts_with("agents[0].goals[1]"), "{w:?}");
+}
+
+#[test]
+fn a_door_narrower_than_the_agents_is_warned_of_and_a_wide_one_is_not() {
+    let crowd = "[[groups]]\nkind = \"grid\"\norigin = [-4, -4]\ncolumns = 5\nrows = 5\n\
+                 spacing = 2\ngoal = { rect = { min = [10, -2], max = [12, 2] } }\n";
+    // 0.5 m of door for agents 0.8 m wide.
+    let w = split_room(0.5, crowd).unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].starts_with("groups[0].goal: agent 0's goal the rectangle"),
+        "{w:?}"
+    );
+    assert!(w[0].contains("(25 agents)"), "{w:?}");
+    // 0.9 m of door is enough.
+    assert_eq!(split_room(0.9, crowd).unwrap(), Vec::<String>::new());
+    // A spawner behind the narrow door: its agents are counted.
+    let spawner = "[[spawners]]\nregion = { circle = { center = [0, 0], radius = 2 } }\n\
+                   count = 7\nrate = 1\ngoal = [12, 0]\n";
+    let w = split_room(0.5, spawner).unwrap();
+    assert!(
+        w[0].starts_with("spawners[0].goal: the spawner's goal (12, 0)"),
+        "{w:?}"
+    );
+    assert!(w[0].contains("(7 agents)"), "{w:?}");
+    assert_eq!(split_room(0.9, spawner).unwrap(), Vec::<String>::new());
+}
+
+#[test]
+fn a_way_round_the_outside_of_every_obstacle_counts() {
+    // A wall longer than the box round start and goal: the way round its end is outside it.
+    let w = loads(
+        "[[obstacles]]\nvertices = [[-5, -18], [-5, 18]]\n\
+         [[agents]]\nposition = [-7, 0]\ngoal = [-3, 0]\n",
+    );
+    assert_eq!(w, Vec::<String>::new());
 }
