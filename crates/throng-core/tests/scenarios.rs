@@ -480,3 +480,100 @@ fn symmetric_encounters_still_resolve_with_the_bias() {
         }
     }
 }
+
+/// The agents of the SteerSuite imports that exposed the step's failures: 0.5 m, 0.05 s
+/// steps, 2 s horizons.
+fn steersuite_world(rvo2: bool, max_speed: f32) -> World {
+    let mut w = World::new(StepParams {
+        time_step: 0.05,
+        rvo2_compatible: rvo2,
+        ..StepParams::default()
+    })
+    .unwrap();
+    w.set_agent_defaults(AgentParams {
+        radius: 0.5,
+        max_speed,
+        neighbor_dist: 10.0,
+        max_neighbors: 10,
+        time_horizon: 2.0,
+        time_horizon_obst: 2.0,
+        ..Default::default()
+    })
+    .unwrap();
+    w
+}
+
+fn all_finite(w: &World) -> bool {
+    w.positions()
+        .iter()
+        .chain(w.velocities())
+        .all(|v| v.is_finite())
+}
+
+#[test]
+fn an_agent_among_three_boxes_never_fails_the_linear_program() {
+    // One agent and three unit boxes: the fallback program once failed on an obstacle line
+    // and sliced a reversed range (SteerSuite's forest, office-complex, scenarioSpace).
+    for rvo2 in [false, true] {
+        let mut w = steersuite_world(rvo2, 2.02276);
+        for [x, y] in [[-2.0, -1.0], [0.0, -2.0], [1.0, 0.0]] {
+            let (x, y) = (x as f32, y as f32);
+            let square = [
+                Vec2::new(x, y),
+                Vec2::new(x + 1.0, y),
+                Vec2::new(x + 1.0, y + 1.0),
+                Vec2::new(x, y + 1.0),
+            ];
+            w.add_obstacle(&square, ObstacleKind::Solid).unwrap();
+        }
+        let a = w.add_agent(Vec2::new(3.310215, -2.427373)).unwrap();
+        let goal = Vec2::new(-2.795862, 2.078198);
+        for _ in 0..2000 {
+            let to_goal = goal - w.position(a).unwrap();
+            if to_goal.length() <= 0.5 {
+                break;
+            }
+            w.set_pref_velocity(a, to_goal.clamp_length_max(1.520873))
+                .unwrap();
+            w.step();
+            assert!(all_finite(&w), "rvo2 {rvo2}: {:?}", w.position(a));
+        }
+    }
+}
+
+#[test]
+fn agents_a_hair_apart_separate_without_a_nan() {
+    // Three agents 1e-30 m apart (distances that underflow when squared) and two exactly
+    // coincident: every step stays finite, and Throng mode's separation parts them.
+    for rvo2 in [false, true] {
+        let mut w = steersuite_world(rvo2, 1.3);
+        let starts = [
+            Vec2::ZERO,
+            Vec2::new(1e-30, 0.0),
+            Vec2::new(0.0, 1e-30),
+            Vec2::new(5.0, 5.0),
+            Vec2::new(5.0, 5.0),
+        ];
+        for p in starts {
+            w.add_agent(p).unwrap();
+        }
+        for step in 0..60 {
+            w.step();
+            assert!(
+                all_finite(&w),
+                "rvo2 {rvo2}, step {step}: {:?}",
+                w.positions()
+            );
+        }
+        if !rvo2 {
+            let p = w.positions();
+            let mut closest = f32::INFINITY;
+            for i in 0..p.len() {
+                for j in 0..i {
+                    closest = closest.min(p[i].distance(p[j]));
+                }
+            }
+            assert!(closest > 0.9, "still overlapping: {closest} m apart");
+        }
+    }
+}
