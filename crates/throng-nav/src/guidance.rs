@@ -6,7 +6,7 @@
 use crate::config::NavConfig;
 use crate::flow_field::{FlowField, FlowGrid};
 use crate::goal::Goal;
-use crate::roadmap::{Roadmap, RoadmapField};
+use crate::roadmap::{Roadmap, RoadmapField, WaypointQuery};
 use std::collections::BTreeMap;
 use throng_core::glam::Vec2;
 use throng_core::ObstacleSet;
@@ -249,7 +249,13 @@ impl Guidance {
         let field = &cached.field;
         let aim = steer_point(goal, p);
         let clearance = config.sight_clearance * radius;
-        let wp = map.waypoint(field, obstacles, p, aim, clearance, avoid, scratch)?;
+        let query = WaypointQuery {
+            from: p,
+            target: aim,
+            clearance,
+            avoid,
+        };
+        let wp = map.waypoint(field, obstacles, query, scratch)?;
         Some(Steer {
             heading: match wp.node {
                 None if wp.point == aim => goal_heading(goal, aim),

@@ -62,5 +62,5 @@ pub use config::NavConfig;
 pub use flow_field::{FlowField, FlowFieldConfig, FlowGrid};
 pub use goal::{direct_velocity, Goal, Navigation, OnArrival};
 pub use navigator::{AgentPlan, NavEvents, Navigator};
-pub use roadmap::{Roadmap, RoadmapConfig, RoadmapField};
+pub use roadmap::{Roadmap, RoadmapConfig, RoadmapField, Waypoint, WaypointQuery};
 pub use stall::{StallConfig, StallTracker};

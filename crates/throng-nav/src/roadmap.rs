@@ -71,6 +71,20 @@ pub struct Waypoint {
     pub remaining: f32,
 }
 
+/// What [`Roadmap::waypoint`] is asked: where an agent is, where it is going, and how it
+/// may get there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WaypointQuery {
+    /// The agent's position, m.
+    pub from: Vec2,
+    /// The goal point, or the nearest point of a goal region, m.
+    pub target: Vec2,
+    /// The distance a straight walk must keep from every edge, m.
+    pub clearance: f32,
+    /// A node not to steer at (the one just reached), if any.
+    pub avoid: Option<u32>,
+}
+
 /// Outward (walkable-side) normal of an edge with unit direction `u`: agents keep to the
 /// right of every edge.
 fn outward(u: Vec2) -> Vec2 {
@@ -227,24 +241,26 @@ impl Roadmap {
         RoadmapField { goal, dist, next }
     }
 
-    /// Where an agent at `p` heading for `field`'s goal should walk: straight at `target`
-    /// (the goal point, or the nearest point of a goal region) when the segment to it keeps
-    /// `clearance` (m) from the edges, otherwise at the visible node minimising
-    /// `|p − node| + dist(node, goal)`, skipping `avoid`. When nothing is visible with
-    /// `clearance`, plain line of sight is tried; `None` when even that finds nothing.
+    /// Where an agent at `query.from` heading for `field`'s goal should walk: straight at
+    /// `query.target` when the segment to it keeps `query.clearance` from the edges,
+    /// otherwise at the visible node minimising `|from − node| + dist(node, goal)`, skipping
+    /// `query.avoid`. When nothing is visible with the clearance, plain line of sight is
+    /// tried; `None` when even that finds nothing.
     ///
     /// `scratch` is working memory, reused between calls.
-    #[allow(clippy::too_many_arguments)]
     pub fn waypoint(
         &self,
         field: &RoadmapField,
         obstacles: &ObstacleSet,
-        p: Vec2,
-        target: Vec2,
-        clearance: f32,
-        avoid: Option<u32>,
+        query: WaypointQuery,
         scratch: &mut Vec<(f32, u32)>,
     ) -> Option<Waypoint> {
+        let WaypointQuery {
+            from: p,
+            target,
+            clearance,
+            avoid,
+        } = query;
         if obstacles.segment_clear(p, target, clearance) {
             return Some(Waypoint {
                 point: target,
@@ -350,15 +366,13 @@ impl RoadmapField {
         from: Vec2,
     ) -> Option<Vec<Vec2>> {
         let mut scratch = Vec::new();
-        let first = roadmap.waypoint(
-            self,
-            obstacles,
+        let query = WaypointQuery {
             from,
-            self.goal,
-            roadmap.radius,
-            None,
-            &mut scratch,
-        )?;
+            target: self.goal,
+            clearance: roadmap.radius,
+            avoid: None,
+        };
+        let first = roadmap.waypoint(self, obstacles, query, &mut scratch)?;
         let mut path = vec![from, first.point];
         let mut at = first.node;
         while let Some(i) = at {

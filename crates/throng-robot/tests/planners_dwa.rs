@@ -165,7 +165,7 @@ fn the_python_robotics_preset_is_theirs_and_drives_within_it() {
     let goal = DVec2::new(7.0, 6.0);
     // PythonRobotics counts the goal reached within its robot's radius, 1 m in its demo:
     // at full speed under 40°/s the preset cannot turn tighter than 1.4 m.
-    let t = drive_within(&mut dwa, &mut robot, goal, 1.0, &set, 0.1, 1500, |_| {
+    let t = drive_within(&mut dwa, &mut robot, (goal, 1.0), &set, 0.1, 1500, |_| {
         Vec::new()
     });
     assert!(

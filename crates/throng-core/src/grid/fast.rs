@@ -359,6 +359,12 @@ impl Grid {
         // Then rows outwards from the agent's, each over the columns the search circle
         // reaches, skipping the block already scanned. The margins keep rounding from
         // ever pruning an agent the exact search would take.
+        let seeker = Seeker {
+            position,
+            me,
+            mask,
+            k,
+        };
         let mut d = 0;
         loop {
             let rows = [cy - d, cy + d];
@@ -383,33 +389,13 @@ impl Grid {
                 );
                 if (ay0..=ay1).contains(&y) {
                     if x0 < ax0 {
-                        self.collect::<LAYERS>(
-                            y,
-                            x0,
-                            ax0 - 1,
-                            position,
-                            me,
-                            mask,
-                            k,
-                            &mut limit,
-                            out,
-                        );
+                        self.collect::<LAYERS>((y, x0, ax0 - 1), &seeker, &mut limit, out);
                     }
                     if x1 > ax1 {
-                        self.collect::<LAYERS>(
-                            y,
-                            ax1 + 1,
-                            x1,
-                            position,
-                            me,
-                            mask,
-                            k,
-                            &mut limit,
-                            out,
-                        );
+                        self.collect::<LAYERS>((y, ax1 + 1, x1), &seeker, &mut limit, out);
                     }
                 } else {
-                    self.collect::<LAYERS>(y, x0, x1, position, me, mask, k, &mut limit, out);
+                    self.collect::<LAYERS>((y, x0, x1), &seeker, &mut limit, out);
                 }
             }
             // Rows farther out are farther away: stop at the first pair out of reach.
@@ -421,22 +407,22 @@ impl Grid {
     }
 
     /// Offers every entry of cells `x0..=x1` of row `y` (one contiguous run) to the sorted
-    /// list `out` of at most `k` neighbours; `limit` is the key an entry must be below
-    /// (the range while the list is not full, then its last key).
-    #[allow(clippy::too_many_arguments)]
+    /// list `out` of at most `seeker.k` neighbours; `limit` is the key an entry must be
+    /// below (the range while the list is not full, then its last key).
     #[inline(always)]
     fn collect<const LAYERS: bool>(
         &self,
-        y: i32,
-        x0: i32,
-        x1: i32,
-        position: Vec2,
-        me: u32,
-        mask: u32,
-        k: usize,
+        (y, x0, x1): (i32, i32, i32),
+        seeker: &Seeker,
         limit: &mut u64,
         out: &mut Vec<AgentNeighbor>,
     ) {
+        let Seeker {
+            position,
+            me,
+            mask,
+            k,
+        } = *seeker;
         let row = (y * self.cols) as usize;
         let start = self.cell_start[row + x0 as usize] as usize;
         let end = self.cell_start[row + x1 as usize + 1] as usize;
@@ -473,6 +459,19 @@ impl Grid {
             }
         }
     }
+}
+
+/// The agent whose neighbours a search collects.
+#[derive(Clone, Copy)]
+struct Seeker {
+    /// Its position, m.
+    position: Vec2,
+    /// Its own entry, never its own neighbour.
+    me: u32,
+    /// The layers it avoids.
+    mask: u32,
+    /// The most neighbours it keeps.
+    k: usize,
 }
 
 #[cfg(test)]

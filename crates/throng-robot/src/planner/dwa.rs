@@ -380,6 +380,14 @@ impl Dwa {
         } else {
             1e9
         };
+        let decision = Decision {
+            pose,
+            target,
+            dt,
+            brake,
+            lim: &lim,
+            radius,
+        };
         self.samples.clear();
         let at = |i: usize, n: usize, lo: f64, hi: f64| {
             if n == 1 {
@@ -403,7 +411,7 @@ impl Dwa {
                     && stop <= free
                     && (v == 0.0 || kappa == 0.0 || turn_stop <= kappa * free);
                 let score = if admissible {
-                    self.score(pose, target, v, w, dt, brake, free, &lim, radius)
+                    self.score(&decision, v, w, free)
                 } else {
                     f64::NEG_INFINITY
                 };
@@ -466,19 +474,17 @@ impl Dwa {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn score(
-        &self,
-        pose: Pose,
-        target: DVec2,
-        v: f64,
-        w: f64,
-        dt: f64,
-        brake: f64,
-        free: f64,
-        lim: &ArcLimits,
-        radius: f64,
-    ) -> f64 {
+    /// The objective of the arc `(v, w)` (m/s, rad/s), whose free length is `free` (m),
+    /// in the decision `d`.
+    fn score(&self, d: &Decision<'_>, v: f64, w: f64, free: f64) -> f64 {
+        let Decision {
+            pose,
+            target,
+            dt,
+            brake,
+            lim,
+            radius,
+        } = *d;
         match self.params.objective {
             DwaObjective::Paper {
                 heading,
@@ -616,4 +622,21 @@ impl Planner for Dwa {
         self.escape_from = None;
         self.last_was_stuck = false;
     }
+}
+
+/// What every arc of one decision is scored against.
+#[derive(Clone, Copy)]
+struct Decision<'a> {
+    /// The robot's pose now.
+    pose: Pose,
+    /// Where it is heading, m.
+    target: DVec2,
+    /// The interval an arc is held for, s.
+    dt: f64,
+    /// The deceleration a stop takes, m/s².
+    brake: f64,
+    /// The robot's speed, turn and curvature limits.
+    lim: &'a ArcLimits,
+    /// The robot's radius with the safety margin, m.
+    radius: f64,
 }

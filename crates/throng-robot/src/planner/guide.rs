@@ -6,7 +6,7 @@
 
 use super::Observation;
 use glam::DVec2;
-use throng_nav::{Roadmap, RoadmapField};
+use throng_nav::{Roadmap, RoadmapField, WaypointQuery};
 
 /// A roadmap and its field towards the current goal, built when first needed and rebuilt
 /// when the obstacles (by vertex count), the radius or the goal change.
@@ -48,10 +48,12 @@ impl RoadmapGuide {
             map.waypoint(
                 field,
                 set,
-                p,
-                goal.as_vec2(),
-                radius as f32,
-                None,
+                WaypointQuery {
+                    from: p,
+                    target: goal.as_vec2(),
+                    clearance: radius as f32,
+                    avoid: None,
+                },
                 &mut self.scratch,
             )
             .map_or(goal, |w| w.point.as_dvec2()),

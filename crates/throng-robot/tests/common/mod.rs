@@ -89,16 +89,14 @@ pub fn drive_with(
     steps: usize,
     crowd: impl FnMut(usize) -> Vec<Neighbor>,
 ) -> Trace {
-    drive_within(planner, robot, goal, 0.2, set, dt, steps, crowd)
+    drive_within(planner, robot, (goal, 0.2), set, dt, steps, crowd)
 }
 
-/// [`drive_with`] with its own goal tolerance (m).
-#[allow(clippy::too_many_arguments)]
+/// [`drive_with`] with its own goal tolerance: `(goal, tolerance)`, m.
 pub fn drive_within(
     planner: &mut dyn Planner,
     robot: &mut Robot,
-    goal: DVec2,
-    tolerance: f64,
+    (goal, tolerance): (DVec2, f64),
     set: &ObstacleSet,
     dt: f64,
     steps: usize,
