@@ -9,7 +9,8 @@ use std::ops::RangeInclusive;
 ///
 /// This list is the one home of the per-agent settings: the struct, its defaults and its
 /// checks are made from it below, and the scene crate makes from it the keys scene files
-/// take, so a new field is one entry here (and its use in the step).
+/// take, so a new field is one entry here (and its use in the step). `radius` stays first:
+/// the scene crate takes it apart from the rest, since groups spell it `agent_radius`.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! agent_param_fields {

@@ -43,11 +43,13 @@ fn steersuite_case(boxes: u32, agents: u32) -> String {
     )
 }
 
+/// A TOML scene of `obstacles` half-metre boxes on a lattice over 200 m by 200 m and
+/// `agents` placed at random among them, all heading past the lattice's corner.
 fn toml_scene(obstacles: u32, agents: u32) -> String {
     let mut text = format!(
         "[simulation]\nseed = 1\n[defaults]\nradius = 0.5\n[[groups]]\nkind = \"random\"\n\
          min = [-100.0, -100.0]\nmax = [100.0, 100.0]\ncount = {agents}\n\
-         goal = [0.0, 0.0]\n"
+         goal = [100.5, 100.5]\n"
     );
     let side = (obstacles as f32).sqrt().ceil() as u32;
     for k in 0..obstacles {

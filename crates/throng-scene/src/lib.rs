@@ -125,12 +125,14 @@
 //! A goal, or a spawner's region, that lies wholly inside a solid obstacle or outside the
 //! enclosing boundary is refused where the file writes it. A goal in free space that no
 //! way wide enough for its agents leads to (walled off from where they start, or reached
-//! only through gaps narrower than they are) gives a warning, one per goal key of an entry
-//! with the number of agents it strands, in [`Scene::warnings`]. The test rasters the scene
-//! at half the smallest agent radius, or coarser in a large scene (at most about 4 M cells,
-//! 16 MiB while it runs), and errs one way only: a goal it warns of is truly out of reach, while a gap a little
-//! narrower than an agent may pass for open, and a scene too large to raster that finely
-//! is not judged.
+//! only through gaps narrower than they are) gives a warning in [`Scene::warnings`], in
+//! every format: one per goal key of an entry (per region or agent in SteerSuite files),
+//! with the number of agents it strands. The test rasters the scene at half the smallest
+//! agent radius, or coarser in a large scene (at most 4 M cells; 32 MiB while it runs, in
+//! time linear in the cells near edges and in the goals' areas), and errs one way only: a
+//! goal it warns of is truly out of reach, while a gap a little narrower than an agent may
+//! pass for open, and a scene too large to raster that finely, or so far from the origin
+//! that `f32` cannot tell its agents' width, is not judged.
 //!
 //! Agents get ids 0, 1, 2, … in file order: `[[agents]]` first, then each group in order.
 //! Preferred velocities, arrival and removal are the [`Navigator`](throng_nav::Navigator)'s

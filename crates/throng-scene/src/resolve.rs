@@ -551,10 +551,9 @@ pub(crate) fn resolve(raw: RawScene, src: &Source<'_>, origin: &Path) -> Result<
     )?;
     r.warnings.extend(crate::targets::unreachable_warnings(
         crowd.placer.obstacles(),
-        &raw,
         &crowd.agents,
-        &group_summaries,
         &spawners,
+        crate::targets::file_goal_path(&raw, &group_summaries),
     ));
 
     if crowd.agents.is_empty() && spawners.is_empty() {

@@ -10,6 +10,7 @@ use crate::error::SceneError;
 use crate::reach::Reach;
 use crate::scene::{AgentSpec, GroupSummary, ObstacleSpec, SpawnerSpec};
 use crate::schema::RawScene;
+use std::collections::HashMap;
 use throng_core::glam::Vec2;
 use throng_core::{ObstacleKind, ObstacleSet};
 use throng_nav::Goal;
@@ -146,23 +147,42 @@ pub(crate) fn check(
     Ok(())
 }
 
+/// A goal of the scene that some agents may never reach: goal `k` of an agent, or of a
+/// spawner's agents.
+pub(crate) enum Stranded<'a> {
+    /// Goal `.1` of this agent.
+    Agent(&'a AgentSpec, usize),
+    /// Goal `.1` of spawner `.0`.
+    Spawner(usize, usize),
+}
+
 /// The unreachable goals of one entry, gathered for one warning.
 struct Unreached {
     path: String,
-    agents: u32,
+    agents: u64,
     first: String,
+}
+
+/// The paths of a TOML or JSON scene's goals: the keys that wrote them.
+pub(crate) fn file_goal_path<'a>(
+    raw: &'a RawScene,
+    groups: &'a [GroupSummary],
+) -> impl Fn(Stranded<'_>) -> String + 'a {
+    move |s| match s {
+        Stranded::Agent(a, k) => agent_goal_path(raw, groups, a, k),
+        Stranded::Spawner(i, k) => spawner_goal_path(raw, i, k),
+    }
 }
 
 /// Warns of every goal that lies in free space but where no agent of its entry can go: the
 /// goal is walled off from where they start, or reached only through gaps narrower than
 /// they are (see [`crate::reach`], which never calls a reachable goal unreachable). One
-/// warning per goal key of an entry, saying how many agents it strands.
+/// warning per goal path (`path` names it in the file), saying how many agents it strands.
 pub(crate) fn unreachable_warnings(
     set: &ObstacleSet,
-    raw: &RawScene,
     agents: &[AgentSpec],
-    groups: &[GroupSummary],
     spawners: &[SpawnerSpec],
+    path: impl Fn(Stranded<'_>) -> String,
 ) -> Vec<String> {
     let radii = agents
         .iter()
@@ -177,15 +197,18 @@ pub(crate) fn unreachable_warnings(
         return Vec::new();
     };
     let mut found: Vec<Unreached> = Vec::new();
-    let mut note =
-        |path: String, what: String, agents: u32| match found.iter_mut().find(|u| u.path == path) {
-            Some(u) => u.agents += agents,
-            None => found.push(Unreached {
+    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut note = |path: String, what: String, agents: u64| match index.get(&path) {
+        Some(&i) => found[i].agents += agents,
+        None => {
+            index.insert(path.clone(), found.len());
+            found.push(Unreached {
                 path,
                 agents,
                 first: what,
-            }),
-        };
+            });
+        }
+    };
     for a in agents {
         if a.plan.goals.is_empty() {
             continue;
@@ -196,7 +219,7 @@ pub(crate) fn unreachable_warnings(
         for (k, goal) in a.plan.goals.iter().enumerate() {
             if !reach.reaches(&[piece], goal, a.plan.goal_radius) {
                 let what = format!("agent {}'s goal {}", a.id, describe(goal));
-                note(agent_goal_path(raw, groups, a, k), what, 1);
+                note(path(Stranded::Agent(a, k)), what, 1);
             }
         }
     }
@@ -208,7 +231,7 @@ pub(crate) fn unreachable_warnings(
         for (k, goal) in s.plan.goals.iter().enumerate() {
             if !reach.reaches(&pieces, goal, s.plan.goal_radius) {
                 let what = format!("the spawner's goal {}", describe(goal));
-                note(spawner_goal_path(raw, i, k), what, s.count);
+                note(path(Stranded::Spawner(i, k)), what, s.count as u64);
             }
         }
     }

@@ -153,9 +153,6 @@ impl Scene {
                 num(hi.y)
             );
         }
-        for w in &self.warnings {
-            text += &format!(" Note: {w}.");
-        }
         text
     }
 }

@@ -461,7 +461,8 @@ fn pref_speed_above_max_speed_is_noted() {
     let s = ok("[defaults]\npref_speed = 3\n[[agents]]\nposition = [0, 0]\ngoal = [9, 0]\n");
     assert_eq!(s.warnings.len(), 1);
     assert!(s.warnings[0].contains("pref_speed 3 m/s is above max_speed 2 m/s"));
-    assert!(s.describe().contains("Note: agents[0]: pref_speed 3"));
+    // The description leaves warnings to whoever prints them.
+    assert!(!s.describe().contains("pref_speed"));
 }
 
 #[test]

@@ -174,3 +174,49 @@ fn a_way_round_the_outside_of_every_obstacle_counts() {
     );
     assert_eq!(w, Vec::<String>::new());
 }
+
+#[test]
+fn a_steersuite_goal_walled_off_is_warned_of_too() {
+    // A target inside a closed ring of four wall boxes, and one outside it.
+    let wall = |x0: f32, x1: f32, z0: f32, z1: f32| {
+        format!(
+            "<obstacle> <xmin>{x0}</xmin> <xmax>{x1}</xmax> <ymin>0</ymin> <ymax>1</ymax> \
+             <zmin>{z0}</zmin> <zmax>{z1}</zmax> </obstacle>\n"
+        )
+    };
+    let agent = |name: &str, x: f32, z: f32| {
+        format!(
+            "<agent> <name>{name}</name> <initialConditions> <radius>0.5</radius> \
+             <position> <x>-8</x> <y>0</y> <z>0</z> </position> \
+             <direction> <x>1</x> <y>0</y> <z>0</z> </direction> <speed>0</speed> \
+             </initialConditions> <goalSequence> <seekStaticTarget> <targetLocation> \
+             <x>{x}</x> <y>0</y> <z>{z}</z> </targetLocation> <desiredSpeed>1.3</desiredSpeed> \
+             <timeDuration>1000</timeDuration> </seekStaticTarget> </goalSequence> </agent>\n"
+        )
+    };
+    let mut text = String::from(
+        r#"<SteerBenchTestCase xmlns="http://www.magix.ucla.edu/steerbench">
+  <header> <version>1.0</version> <name>pocket</name>
+    <worldBounds> <xmin>-20</xmin> <xmax>20</xmax> <ymin>0</ymin> <ymax>0</ymax>
+      <zmin>-20</zmin> <zmax>20</zmax> </worldBounds> </header>
+"#,
+    );
+    text += &wall(3.0, 9.0, 3.0, 3.5);
+    text += &wall(3.0, 9.0, 8.5, 9.0);
+    text += &wall(3.0, 3.5, 3.0, 9.0);
+    text += &wall(8.5, 9.0, 3.0, 9.0);
+    text += &agent("in", 6.0, 6.0);
+    text += &agent("out", 12.0, 6.0);
+    text += "</SteerBenchTestCase>\n";
+    let scene = parse_str(&text, Format::SteerSuiteXml, Path::new("pocket.xml")).unwrap();
+    let stranded: Vec<&String> = scene
+        .warnings
+        .iter()
+        .filter(|w| w.contains("can never be reached"))
+        .collect();
+    assert_eq!(stranded.len(), 1, "{:?}", scene.warnings);
+    assert!(
+        stranded[0].starts_with("agent 0, goal 1: agent 0's goal"),
+        "{stranded:?}"
+    );
+}

@@ -272,10 +272,16 @@ pub fn validate_polygon(vertices: &[Vec2], kind: ObstacleKind) -> Result<(), Obs
         return Err(ObstacleError::SelfIntersecting { edge_a, edge_b });
     }
     let area2 = signed_area2(vertices);
-    let extent = vertices
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.x.abs() as f64).max(v.y.abs() as f64))
-        .max(1.0);
+    // Zero against the polygon's own size, not its distance from the origin: a box far out
+    // is as solid as one at the origin.
+    let (lo, hi) = vertices.iter().fold(
+        (
+            glam::DVec2::splat(f64::INFINITY),
+            glam::DVec2::splat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), v| (lo.min(v.as_dvec2()), hi.max(v.as_dvec2())),
+    );
+    let extent = (hi - lo).max_element().max(1e-3);
     if area2.abs() <= 1e-9 * extent * extent {
         return Err(ObstacleError::ZeroArea);
     }

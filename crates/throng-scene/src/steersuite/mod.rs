@@ -93,6 +93,7 @@ mod xml;
 use crate::error::SceneError;
 use crate::resolve::scene_name;
 use crate::scene::{Scene, Simulation, Stop};
+use crate::targets::{unreachable_warnings, Stranded};
 use crate::validate::{obstacle_set, Placer};
 use agents::{Dropped, Maker};
 use obstacles::{Obstacles, Region};
@@ -314,12 +315,29 @@ fn place_makers(
     for (index, m) in makers.iter().enumerate() {
         placement.place(index, m)?;
     }
-    let placed = placement.finish();
+    let (placed, placer) = placement.finish();
     if placed.agents.is_empty() && placed.spawners.is_empty() {
         return Err(SceneError::new(
             origin,
             "the test case is empty: it has no agent, agentRegion or agentEmitter",
         ));
+    }
+    // Goals no way wide enough leads to, named by the region or agent that made them.
+    let groups = &placed.groups;
+    let stranded = unreachable_warnings(
+        placer.obstacles(),
+        &placed.agents,
+        &placed.spawners,
+        |s| match s {
+            Stranded::Agent(a, k) => match groups.iter().position(|g| g.ids.contains(&a.id)) {
+                Some(g) => format!("{}[{g}], goal {}", groups[g].kind, k + 1),
+                None => format!("agent {}, goal {}", a.id, k + 1),
+            },
+            Stranded::Spawner(i, k) => format!("emitter {i}, goal {}", k + 1),
+        },
+    );
+    for w in stranded {
+        r.warn(w);
     }
     Ok(placed)
 }

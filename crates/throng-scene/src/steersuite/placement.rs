@@ -71,8 +71,9 @@ impl<'r, 'a> Placement<'r, 'a> {
     }
 
     /// The agents and spawners placed.
-    pub fn finish(self) -> Placed {
-        self.out
+    /// What was placed, and the checker that placed it (holding the obstacles).
+    pub fn finish(self) -> (Placed, Placer) {
+        (self.out, self.placer)
     }
 
     fn world(&self, m: &Maker<'_, '_>) -> XResult<(Vec2, Vec2)> {
