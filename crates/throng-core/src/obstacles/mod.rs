@@ -395,6 +395,17 @@ mod tests {
             set.add(&line, ObstacleKind::Solid),
             Err(ObstacleError::ZeroArea)
         );
+        // Flatness is judged against the polygon's size: a thin wall far out is solid, and
+        // a line far out is still a line.
+        let far = Vec2::new(1e5, -3e6);
+        let wall =
+            [[0.0, 0.0], [0.5, 0.0], [0.5, 4.0], [0.0, 4.0]].map(|[x, y]| far + Vec2::new(x, y));
+        assert!(validate_polygon(&wall, ObstacleKind::Solid).is_ok());
+        let far_line = [far, far + Vec2::new(4.0, 0.0), far + Vec2::new(8.0, 0.0)];
+        assert_eq!(
+            set.add(&far_line, ObstacleKind::Solid),
+            Err(ObstacleError::ZeroArea)
+        );
         // A bow tie: edges 0 and 2 cross.
         let bowtie = [
             Vec2::new(0.0, 0.0),
