@@ -137,6 +137,9 @@ pub struct World {
     buffers: StepBuffers,
     next_seq: u32,
     steps: u64,
+    /// The simulated time and the step count when the time step last changed: the time is
+    /// that plus the steps since at the current time step, exact whatever came before.
+    time_base: (f64, u64),
 }
 
 impl Default for World {
@@ -159,6 +162,7 @@ impl World {
             buffers: StepBuffers::default(),
             next_seq: 0,
             steps: 0,
+            time_base: (0.0, 0),
         })
     }
 
@@ -178,6 +182,9 @@ impl World {
     /// Replaces the step parameters.
     pub fn set_step_params(&mut self, params: StepParams) -> Result<(), ParamError> {
         params.validate()?;
+        if params.time_step != self.params.time_step {
+            self.time_base = (self.time(), self.steps);
+        }
         self.params = params;
         Ok(())
     }
@@ -467,9 +474,11 @@ impl World {
         self.steps
     }
 
-    /// Simulated time so far, s.
+    /// Simulated time so far, s: the sum of the time steps actually taken (steps × the
+    /// time step while it has not changed).
     pub fn time(&self) -> f64 {
-        self.steps as f64 * self.params.time_step as f64
+        let (time, steps) = self.time_base;
+        time + (self.steps - steps) as f64 * self.params.time_step as f64
     }
 
     /// Advances the world by one time step.
