@@ -58,11 +58,47 @@ macro_rules! define_agent_params {
         /// the list these fields are made from (`agent_param_fields!` in `params.rs`) and,
         /// if the step reads it, a use in the step: the world stores agents' parameters as
         /// they are given, and scene files take every field by its name.
+        ///
+        /// Deserialised parameters are checked like constructed ones: a value out of its
+        /// range is an error, not a world waiting to fail.
         #[derive(Clone, Copy, Debug, PartialEq)]
         #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-        #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+        #[cfg_attr(feature = "serde", serde(try_from = "unchecked::AgentParams"))]
         pub struct AgentParams {
             $( $(#[$doc])* pub $name: $ty, )*
+        }
+
+        #[cfg(feature = "serde")]
+        impl From<AgentParams> for unchecked::AgentParams {
+            fn from(p: AgentParams) -> Self {
+                unchecked::AgentParams { $( $name: p.$name, )* }
+            }
+        }
+
+        #[cfg(feature = "serde")]
+        impl TryFrom<unchecked::AgentParams> for AgentParams {
+            type Error = ParamError;
+            fn try_from(u: unchecked::AgentParams) -> Result<Self, ParamError> {
+                let p = AgentParams { $( $name: u.$name, )* };
+                p.validate()?;
+                Ok(p)
+            }
+        }
+
+        /// The fields as read, before their ranges are checked.
+        #[cfg(feature = "serde")]
+        mod unchecked {
+            #[derive(serde::Deserialize)]
+            #[serde(default, deny_unknown_fields)]
+            pub struct AgentParams {
+                $( pub $name: $ty, )*
+            }
+
+            impl Default for AgentParams {
+                fn default() -> Self {
+                    super::AgentParams::default().into()
+                }
+            }
         }
 
         impl AgentParams {
@@ -241,8 +277,10 @@ impl Ranged for u32 {
 
 /// Parameters of the step itself.
 #[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// Deserialised parameters are checked like constructed ones.
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+#[cfg_attr(feature = "serde", serde(try_from = "UncheckedStepParams"))]
 pub struct StepParams {
     /// Simulated time per step, s. Must be > 0. Default 0.25 (RVO2's examples).
     pub time_step: f32,
@@ -277,6 +315,48 @@ impl Default for StepParams {
             right_bias: 0.4,
             separation_passes: 20,
         }
+    }
+}
+
+/// [`StepParams`] as read, before their ranges are checked.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct UncheckedStepParams {
+    time_step: f32,
+    serial_below: usize,
+    rvo2_compatible: bool,
+    right_bias: f32,
+    separation_passes: u32,
+}
+
+#[cfg(feature = "serde")]
+impl Default for UncheckedStepParams {
+    fn default() -> Self {
+        let d = StepParams::default();
+        UncheckedStepParams {
+            time_step: d.time_step,
+            serial_below: d.serial_below,
+            rvo2_compatible: d.rvo2_compatible,
+            right_bias: d.right_bias,
+            separation_passes: d.separation_passes,
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<UncheckedStepParams> for StepParams {
+    type Error = ParamError;
+    fn try_from(u: UncheckedStepParams) -> Result<Self, ParamError> {
+        let p = StepParams {
+            time_step: u.time_step,
+            serial_below: u.serial_below,
+            rvo2_compatible: u.rvo2_compatible,
+            right_bias: u.right_bias,
+            separation_passes: u.separation_passes,
+        };
+        p.validate()?;
+        Ok(p)
     }
 }
 

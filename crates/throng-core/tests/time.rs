@@ -16,7 +16,11 @@ fn time_sums_the_steps_taken_at_each_time_step() {
         ..*w.step_params()
     })
     .unwrap();
-    assert_eq!(w.time(), 1.0, "changing the step changes no time already taken");
+    assert_eq!(
+        w.time(),
+        1.0,
+        "changing the step changes no time already taken"
+    );
     for _ in 0..4 {
         w.step();
     }

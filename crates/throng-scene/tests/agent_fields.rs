@@ -114,8 +114,8 @@ fn every_bounded_agent_param_is_refused_beyond_its_range_where_it_is_written() {
             let too_big = if default.is_u64() {
                 let mut map = fields(&AgentParams::default());
                 map.insert(field.into(), Value::from(u32::MAX));
-                let params: AgentParams = serde_json::from_value(Value::Object(map)).unwrap();
-                if params.validate().is_ok() {
+                // Deserialising checks the ranges: an unbounded field takes any u32.
+                if serde_json::from_value::<AgentParams>(Value::Object(map)).is_ok() {
                     continue;
                 }
                 Value::from(u32::MAX)
@@ -131,4 +131,28 @@ fn every_bounded_agent_param_is_refused_beyond_its_range_where_it_is_written() {
             );
         }
     }
+}
+
+#[test]
+fn deserialised_params_are_checked_like_constructed_ones() {
+    let read = |json: &str| serde_json::from_str::<AgentParams>(json);
+    assert_eq!(read("{}").unwrap(), AgentParams::default());
+    assert_eq!(read(r#"{"radius": 0.5}"#).unwrap().radius, 0.5);
+    let err = read(r#"{"radius": -3}"#).unwrap_err().to_string();
+    assert!(
+        err.contains("radius must be between 0.001 and 1000 m, got -3"),
+        "{err}"
+    );
+    assert!(read(r#"{"max_neighbors": 5000}"#).is_err());
+    assert!(read(r#"{"radiuss": 1}"#).is_err());
+    // A round trip keeps every field.
+    let p = AgentParams {
+        layer: 6,
+        priority: 3.0,
+        ..AgentParams::RVO2_BLOCKS
+    };
+    assert_eq!(read(&serde_json::to_string(&p).unwrap()).unwrap(), p);
+    let step = |json: &str| serde_json::from_str::<throng_core::StepParams>(json);
+    assert!(step(r#"{"time_step": 1e38}"#).is_err());
+    assert_eq!(step(r#"{"time_step": 0.1}"#).unwrap().time_step, 0.1);
 }
