@@ -109,8 +109,12 @@ impl HandleMap {
         let dense = self.get(handle)?;
         let slot = &mut self.slots[handle.index as usize];
         slot.dense = FREE;
-        // Generation 0 is never handed out, so `invalid()` and wrapped handles stay dead.
-        slot.generation = slot.generation.wrapping_add(1).max(1);
+        // A slot whose generation would wrap is retired, never handed out again: after
+        // 2³² reuses a long-removed handle would otherwise name a new agent.
+        if slot.generation == u32::MAX {
+            return Ok(dense);
+        }
+        slot.generation += 1;
         self.free.push(handle.index);
         Ok(dense)
     }
@@ -147,5 +151,21 @@ mod tests {
         assert_eq!(map.get(b), Ok(0));
         assert!(map.remove(a).is_err());
         assert!(map.get(AgentHandle::invalid()).is_err());
+    }
+
+    #[test]
+    fn a_slot_whose_generation_would_wrap_is_retired() {
+        let mut map = HandleMap::default();
+        let a = map.insert(0);
+        map.slots[a.into_raw_parts().0 as usize].generation = u32::MAX;
+        let last = map.handle_of(a.into_raw_parts().0);
+        assert_eq!(map.remove(last), Ok(0));
+        assert!(map.get(last).is_err());
+        // The next agent gets a fresh slot, and the retired one never comes back.
+        let b = map.insert(0);
+        assert_ne!(b.into_raw_parts().0, last.into_raw_parts().0);
+        assert_eq!(b.into_raw_parts().1, 1);
+        assert!(map.get(last).is_err());
+        assert!(map.remove(last).is_err());
     }
 }
