@@ -4,7 +4,9 @@
 use crate::agents::AgentColumns;
 use crate::grid::Grid;
 use crate::handle::{AgentHandle, HandleMap, NoSuchAgent};
-use crate::obstacles::{ObstacleError, ObstacleKind, ObstacleSet};
+use crate::obstacles::{
+    ObstacleEditError, ObstacleError, ObstacleHandle, ObstacleKind, ObstacleSet,
+};
 use crate::params::{limits, AgentParams, ParamError, StepParams};
 use crate::pipeline::{self, Scratch, StepBuffers};
 use glam::Vec2;
@@ -444,27 +446,43 @@ impl World {
         Ok(())
     }
 
-    /// Adds a static obstacle; see [`ObstacleKind`] for winding rules.
+    /// Adds an obstacle; see [`ObstacleKind`] for winding rules. The handle stays valid
+    /// until the obstacle is removed.
     pub fn add_obstacle(
         &mut self,
         vertices: &[Vec2],
         kind: ObstacleKind,
-    ) -> Result<usize, ObstacleError> {
+    ) -> Result<ObstacleHandle, ObstacleError> {
         self.obstacles.add(vertices, kind)
     }
 
-    /// Adds many static obstacles at once, building the obstacle index once (far faster
-    /// than one [`World::add_obstacle`] after another for thousands of them). Either all are
-    /// added or, on an error, none: the error names the polygon's position in `polygons`.
-    /// Returns the index of the first.
+    /// Adds many obstacles at once, building the obstacle index once (far faster than one
+    /// [`World::add_obstacle`] after another for thousands of them). Either all are added
+    /// or, on an error, none: the error names the polygon's position in `polygons`.
+    /// Returns their handles, in order.
     pub fn add_obstacles<'a>(
         &mut self,
         polygons: impl IntoIterator<Item = (&'a [Vec2], ObstacleKind)>,
-    ) -> Result<usize, (usize, ObstacleError)> {
+    ) -> Result<Vec<ObstacleHandle>, (usize, ObstacleError)> {
         self.obstacles.add_all(polygons)
     }
 
-    /// The static obstacles.
+    /// Removes an obstacle (a door opening). Agents avoid it no more from the next step.
+    pub fn remove_obstacle(&mut self, obstacle: ObstacleHandle) -> Result<(), ObstacleEditError> {
+        self.obstacles.remove(obstacle)
+    }
+
+    /// Gives an obstacle a new outline (a door moving), checked like a new one of the same
+    /// kind; it keeps its handle.
+    pub fn set_obstacle_vertices(
+        &mut self,
+        obstacle: ObstacleHandle,
+        vertices: &[Vec2],
+    ) -> Result<(), ObstacleEditError> {
+        self.obstacles.set_vertices(obstacle, vertices)
+    }
+
+    /// The obstacles.
     pub fn obstacles(&self) -> &ObstacleSet {
         &self.obstacles
     }

@@ -13,12 +13,14 @@
 //! direction of the outgoing edge, convexity) and every edge is put into a parry2d bounding
 //! volume hierarchy for the per-agent obstacle-neighbour query.
 
+mod edit;
 mod polygon;
 mod queries;
 
 pub use polygon::{validate_polygon, ObstacleError, ObstacleKind, Winding};
 pub use queries::{DiscContact, RayHit};
 
+use crate::handle::{AgentHandle, HandleMap};
 use crate::math::{abs_sq, dot, left_of, normalize, scale};
 use glam::Vec2;
 use parry2d::bounding_volume::Aabb;
@@ -42,25 +44,78 @@ pub struct ObstacleVertex {
     pub obstacle: u32,
 }
 
-/// All static obstacles of a world, preprocessed and indexed.
+/// All obstacles of a world, preprocessed and indexed.
 ///
 /// Two bounding volume hierarchies index them: one over every edge (the obstacle-neighbour,
 /// distance, line-of-sight and ray queries) and one over every solid polygon's bounding box
 /// (point containment). Adding a polygon inserts its leaves into both, at a cost that grows
 /// with the logarithm of the set's size; [`ObstacleSet::add_all`] builds both at once.
+///
+/// Obstacles can be removed and reshaped ([`ObstacleSet::remove`],
+/// [`ObstacleSet::set_vertices`]) at a cost of the change plus one pass over the vertices
+/// after it. Obstacles keep their order: after any edits the set holds, vertex for vertex,
+/// what adding the remaining obstacles in the same order would give, so the step's results
+/// are the same too. Every change bumps [`ObstacleSet::revision`].
 #[derive(Clone, Default)]
 pub struct ObstacleSet {
     vertices: Vec<ObstacleVertex>,
+    /// Per vertex, the edge index's leaf for the edge leaving it.
+    vertex_leaf: Vec<u32>,
+    /// Per leaf of the edge index, the vertex whose edge it is ([`FREE_LEAF`] if unused).
+    leaf_vertex: Vec<u32>,
+    /// Leaves of the edge index freed by edits, reused last-freed first.
+    free_leaves: Vec<u32>,
     polygons: Vec<(ObstacleKind, std::ops::Range<u32>)>,
     /// Bounding box of each polygon, (min, max) in m.
     bounds: Vec<(Vec2, Vec2)>,
-    /// The edges: leaf `i` is the edge leaving vertex `i`.
+    /// Per polygon, the slot of its handle, which is also its leaf in the containment index.
+    polygon_slot: Vec<u32>,
+    /// Handles to polygon positions.
+    handles: HandleMap,
+    /// The edges: leaf `l` is the edge leaving vertex `leaf_vertex[l]`.
     bvh: Option<Bvh>,
-    /// The solid polygons with three or more vertices: leaf `i` is polygon `i`'s box.
+    /// The solid polygons with three or more vertices, each under its handle's slot.
     solids: Option<Bvh>,
     /// The enclosing boundaries (a point outside one is in its walls, whatever its box).
     boundaries: Vec<u32>,
+    /// Bumped by every change.
+    revision: u64,
 }
+
+/// A leaf of the edge index that no edge uses.
+const FREE_LEAF: u32 = u32::MAX;
+
+/// A handle to one obstacle of a set. It stays valid, whatever is added or removed around
+/// it, until its obstacle is removed; after that it is refused, never aliased to another.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ObstacleHandle(AgentHandle);
+
+impl fmt::Display for ObstacleHandle {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (index, generation) = self.0.into_raw_parts();
+        write!(f, "obstacle {index}v{generation}")
+    }
+}
+
+/// What can go wrong editing an obstacle.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ObstacleEditError {
+    /// The handle names no obstacle of this set (removed, or from another set).
+    NoSuchObstacle(ObstacleHandle),
+    /// The new outline is not a valid polygon of the obstacle's kind.
+    Invalid(ObstacleError),
+}
+
+impl fmt::Display for ObstacleEditError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ObstacleEditError::NoSuchObstacle(h) => write!(f, "{h} does not exist"),
+            ObstacleEditError::Invalid(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for ObstacleEditError {}
 
 impl fmt::Debug for ObstacleSet {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -77,30 +132,35 @@ impl ObstacleSet {
         Self::default()
     }
 
-    /// Validates and adds a polygon; returns its index among the obstacles.
-    pub fn add(&mut self, vertices: &[Vec2], kind: ObstacleKind) -> Result<usize, ObstacleError> {
+    /// Validates and adds a polygon; returns its handle. Its index among the obstacles is
+    /// [`ObstacleSet::len`] before the call.
+    pub fn add(
+        &mut self,
+        vertices: &[Vec2],
+        kind: ObstacleKind,
+    ) -> Result<ObstacleHandle, ObstacleError> {
         validate_polygon(vertices, kind)?;
         let id = self.push_polygon(vertices, kind);
         let edges = self.polygons[id as usize].1.clone();
         let bvh = self.bvh.get_or_insert_with(Bvh::new);
         for e in edges {
             let (a, b) = edge_of(&self.vertices, e);
-            bvh.insert(Aabb::new(a.min(b), a.max(b)), e);
+            bvh.insert(Aabb::new(a.min(b), a.max(b)), self.vertex_leaf[e as usize]);
         }
+        let slot = self.polygon_slot[id as usize];
         if let Some(leaf) = self.solid_leaf(id) {
-            self.solids.get_or_insert_with(Bvh::new).insert(leaf, id);
+            self.solids.get_or_insert_with(Bvh::new).insert(leaf, slot);
         }
-        Ok(id as usize)
+        Ok(self.handle_of(id as usize))
     }
 
     /// Validates every polygon, then adds them all and builds the indexes once: the way to
-    /// load a scene's thousands of obstacles. Returns the index of the first one added; on
-    /// an error, nothing is added and the error comes with the polygon's position in
-    /// `polygons`.
+    /// load a scene's thousands of obstacles. Returns their handles, in order; on an error,
+    /// nothing is added and the error comes with the polygon's position in `polygons`.
     pub fn add_all<'a>(
         &mut self,
         polygons: impl IntoIterator<Item = (&'a [Vec2], ObstacleKind)>,
-    ) -> Result<usize, (usize, ObstacleError)> {
+    ) -> Result<Vec<ObstacleHandle>, (usize, ObstacleError)> {
         let polygons: Vec<(&[Vec2], ObstacleKind)> = polygons.into_iter().collect();
         for (i, (vertices, kind)) in polygons.iter().enumerate() {
             validate_polygon(vertices, *kind).map_err(|e| (i, e))?;
@@ -110,7 +170,9 @@ impl ObstacleSet {
             self.push_polygon(vertices, kind);
         }
         self.rebuild_index();
-        Ok(first)
+        Ok((first..self.polygons.len())
+            .map(|i| self.handle_of(i))
+            .collect())
     }
 
     /// Appends a validated polygon's vertices and records; returns its index. The indexes
@@ -118,34 +180,65 @@ impl ObstacleSet {
     fn push_polygon(&mut self, vertices: &[Vec2], kind: ObstacleKind) -> u32 {
         let id = self.polygons.len() as u32;
         let base = self.vertices.len() as u32;
-        let n = vertices.len();
-        for i in 0..n {
-            let prev = if i == 0 { n - 1 } else { i - 1 };
-            let next = if i == n - 1 { 0 } else { i + 1 };
-            let is_convex = n == 2 || left_of(vertices[prev], vertices[i], vertices[next]) >= 0.0;
-            self.vertices.push(ObstacleVertex {
-                point: vertices[i],
-                unit_dir: normalize(vertices[next] - vertices[i]),
-                next: base + next as u32,
-                prev: base + prev as u32,
-                is_convex,
-                obstacle: id,
-            });
+        let n = vertices.len() as u32;
+        self.vertices.extend(vertex_records(vertices, base, id));
+        for v in base..base + n {
+            let leaf = self.take_leaf(v);
+            self.vertex_leaf.push(leaf);
         }
-        self.polygons.push((kind, base..base + n as u32));
-        let lo = vertices
-            .iter()
-            .copied()
-            .fold(Vec2::splat(f32::INFINITY), Vec2::min);
-        let hi = vertices
-            .iter()
-            .copied()
-            .fold(Vec2::splat(f32::NEG_INFINITY), Vec2::max);
-        self.bounds.push((lo, hi));
+        self.polygons.push((kind, base..base + n));
+        self.bounds.push(bounds_of(vertices));
+        let slot = self.handles.insert(id).into_raw_parts().0;
+        self.polygon_slot.push(slot);
         if kind == ObstacleKind::Boundary {
             self.boundaries.push(id);
         }
+        self.revision += 1;
         id
+    }
+
+    /// A leaf of the edge index for the edge leaving vertex `v`: a freed one, or a new one.
+    fn take_leaf(&mut self, v: u32) -> u32 {
+        match self.free_leaves.pop() {
+            Some(leaf) => {
+                self.leaf_vertex[leaf as usize] = v;
+                leaf
+            }
+            None => {
+                self.leaf_vertex.push(v);
+                self.leaf_vertex.len() as u32 - 1
+            }
+        }
+    }
+
+    /// The vertex whose edge is leaf `leaf` of the edge index.
+    #[inline(always)]
+    fn leaf_vertex(&self, leaf: u32) -> u32 {
+        self.leaf_vertex[leaf as usize]
+    }
+
+    /// The polygon under leaf `slot` of the containment index.
+    #[inline(always)]
+    fn slot_polygon(&self, slot: u32) -> u32 {
+        let (_, generation) = self.handles.handle_of(slot).into_raw_parts();
+        let handle = AgentHandle::from_raw_parts(slot, generation);
+        self.handles.get(handle).map_or(u32::MAX, |d| d as u32)
+    }
+
+    /// The handle of obstacle `index`.
+    pub fn handle_of(&self, index: usize) -> ObstacleHandle {
+        ObstacleHandle(self.handles.handle_of(self.polygon_slot[index]))
+    }
+
+    /// The index (in order) of the obstacle `handle` names, if it still exists.
+    pub fn index_of(&self, handle: ObstacleHandle) -> Option<usize> {
+        self.handles.get(handle.0).ok()
+    }
+
+    /// A number that every change of the set (an obstacle added, removed or reshaped)
+    /// increases: a cache built at one revision is stale at any other.
+    pub fn revision(&self) -> u64 {
+        self.revision
     }
 
     /// The containment index's leaf for polygon `id`: its box, if it is a solid with an
@@ -158,17 +251,25 @@ impl ObstacleSet {
 
     /// Builds both indexes from scratch.
     fn rebuild_index(&mut self) {
-        let leaves: Vec<Aabb> = (0..self.vertices.len() as u32)
-            .map(|e| {
-                let (a, b) = edge_of(&self.vertices, e);
-                Aabb::new(a.min(b), a.max(b))
-            })
-            .collect();
-        self.bvh = Some(Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves));
+        let edge_box = |leaf: u32| {
+            let v = self.leaf_vertex[leaf as usize];
+            if v == FREE_LEAF {
+                // An unused leaf: a box of nothing that no query meets.
+                return Aabb::new(Vec2::splat(f32::MAX), Vec2::splat(f32::MAX));
+            }
+            let (a, b) = edge_of(&self.vertices, v);
+            Aabb::new(a.min(b), a.max(b))
+        };
+        let leaves: Vec<Aabb> = (0..self.leaf_vertex.len() as u32).map(edge_box).collect();
+        let mut bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves);
+        for &leaf in &self.free_leaves {
+            bvh.remove(leaf);
+        }
+        self.bvh = Some(bvh);
         let mut solids = Bvh::new();
         for id in 0..self.polygons.len() as u32 {
             if let Some(leaf) = self.solid_leaf(id) {
-                solids.insert(leaf, id);
+                solids.insert(leaf, self.polygon_slot[id as usize]);
             }
         }
         self.solids = Some(solids);
@@ -214,7 +315,9 @@ impl ObstacleSet {
             return false;
         };
         let query = Aabb::new(p, p);
-        let found = solids.intersect_aabb(&query).any(in_polygon);
+        let found = solids
+            .intersect_aabb(&query)
+            .any(|slot| in_polygon(self.slot_polygon(slot)));
         found
     }
 
@@ -236,7 +339,7 @@ impl ObstacleSet {
         let query = Aabb::new(p - Vec2::splat(range), p + Vec2::splat(range));
         let mut best = f32::INFINITY;
         for leaf in bvh.intersect_aabb(&query) {
-            let v = &self.vertices[leaf as usize];
+            let v = &self.vertices[self.leaf_vertex(leaf) as usize];
             best = best.min(segment_distance_sq(
                 p,
                 v.point,
@@ -260,7 +363,8 @@ impl ObstacleSet {
         let range = range_sq.sqrt();
         let query = Aabb::new(position - Vec2::splat(range), position + Vec2::splat(range));
         for leaf in bvh.intersect_aabb(&query) {
-            let v1 = &self.vertices[leaf as usize];
+            let vertex = self.leaf_vertex(leaf);
+            let v1 = &self.vertices[vertex as usize];
             let p1 = v1.point;
             let p2 = self.vertices[v1.next as usize].point;
             let agent_left_of_line = left_of(p1, p2, position);
@@ -270,7 +374,7 @@ impl ObstacleSet {
             }
             let dist_sq = rvo_segment_distance_sq(position, p1, p2);
             if dist_sq < range_sq {
-                insert_sorted(out, (dist_sq, leaf));
+                insert_sorted(out, (dist_sq, vertex));
             }
         }
     }
@@ -310,6 +414,37 @@ fn rvo_segment_distance_sq(p: Vec2, a: Vec2, b: Vec2) -> f32 {
 /// Squared distance from `p` to segment `a–b`.
 pub fn segment_distance_sq(p: Vec2, a: Vec2, b: Vec2) -> f32 {
     rvo_segment_distance_sq(p, a, b)
+}
+
+/// The preprocessed records of a polygon whose first vertex will be vertex `base`, of
+/// obstacle `obstacle`.
+fn vertex_records(
+    vertices: &[Vec2],
+    base: u32,
+    obstacle: u32,
+) -> impl Iterator<Item = ObstacleVertex> + '_ {
+    let n = vertices.len();
+    (0..n).map(move |i| {
+        let prev = if i == 0 { n - 1 } else { i - 1 };
+        let next = if i == n - 1 { 0 } else { i + 1 };
+        let is_convex = n == 2 || left_of(vertices[prev], vertices[i], vertices[next]) >= 0.0;
+        ObstacleVertex {
+            point: vertices[i],
+            unit_dir: normalize(vertices[next] - vertices[i]),
+            next: base + next as u32,
+            prev: base + prev as u32,
+            is_convex,
+            obstacle,
+        }
+    })
+}
+
+/// The bounding box of `vertices`, (min, max) in m.
+fn bounds_of(vertices: &[Vec2]) -> (Vec2, Vec2) {
+    vertices.iter().fold(
+        (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY)),
+        |(lo, hi), &v| (lo.min(v), hi.max(v)),
+    )
 }
 
 /// Even–odd point-in-polygon test.

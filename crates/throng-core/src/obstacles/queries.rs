@@ -66,7 +66,7 @@ impl ObstacleSet {
         let mut candidates =
             bvh.leaves(|node| segment_meets_box(a, b, node.mins() - pad, node.maxs() + pad));
         !candidates.any(|leaf| {
-            let v = &self.vertices[leaf as usize];
+            let v = &self.vertices[self.leaf_vertex(leaf) as usize];
             let (p, q) = (v.point, self.vertices[v.next as usize].point);
             segments_cross_properly(a, b, p, q)
                 || (c > 0.0 && segment_segment_distance_sq(a, b, p, q) < c_sq)
@@ -121,12 +121,13 @@ impl ObstacleSet {
         let ray = Ray::new(origin, dir);
         let best = std::cell::Cell::new((max_distance, u32::MAX));
         let _ = bvh.cast_ray(&ray, max_distance, |leaf, _| {
-            let v = &self.vertices[leaf as usize];
+            let edge = self.leaf_vertex(leaf);
+            let v = &self.vertices[edge as usize];
             let b = self.vertices[v.next as usize].point;
             let (best_t, best_edge) = best.get();
             let t = ray_segment(origin, dir, best_t, v.point, b)?;
-            if t < best_t || (t == best_t && leaf < best_edge) {
-                best.set((t, leaf));
+            if t < best_t || (t == best_t && edge < best_edge) {
+                best.set((t, edge));
             }
             Some(t)
         });
@@ -165,7 +166,8 @@ impl ObstacleSet {
         // Boundaries are listed in index order.
         let mut best = self.boundaries.iter().copied().find(|&b| !in_polygon(b));
         if let Some(solids) = &self.solids {
-            for id in solids.intersect_aabb(&Aabb::new(p, p)) {
+            for slot in solids.intersect_aabb(&Aabb::new(p, p)) {
+                let id = self.slot_polygon(slot);
                 if best.is_none_or(|b| id < b) && in_polygon(id) {
                     best = Some(id);
                 }
@@ -190,7 +192,7 @@ impl ObstacleSet {
         let pad = Vec2::splat(radius * (1.0 + 1e-4));
         let mut best: Option<(u32, f32)> = None;
         for leaf in bvh.intersect_aabb(&Aabb::new(center - pad, center + pad)) {
-            let v = &self.vertices[leaf as usize];
+            let v = &self.vertices[self.leaf_vertex(leaf) as usize];
             let d_sq = segment_distance_sq(center, v.point, self.vertices[v.next as usize].point);
             let better = match best {
                 None => true,
