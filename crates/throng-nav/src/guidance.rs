@@ -90,8 +90,8 @@ pub(crate) struct OverBudget;
 /// the one dropped.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Guidance {
-    /// (obstacles, vertices) when the caches were built.
-    seen: (usize, usize),
+    /// The obstacles' revision when the caches were built.
+    seen: u64,
     roadmaps: BTreeMap<u32, RoadmapEntry>,
     flows: BTreeMap<u32, FlowEntry>,
     /// Bounding box of every goal ever planned, m.
@@ -127,9 +127,10 @@ impl Guidance {
         self.peak_bytes
     }
 
-    /// Drops the caches if obstacles were added since they were built.
+    /// Drops the caches if the obstacles changed (added, removed or moved) since they
+    /// were built.
     pub fn sync(&mut self, obstacles: &ObstacleSet) {
-        let now = (obstacles.len(), obstacles.vertices().len());
+        let now = obstacles.revision();
         if now != self.seen {
             self.clear();
             self.seen = now;

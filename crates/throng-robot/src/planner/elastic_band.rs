@@ -150,7 +150,7 @@ pub struct ElasticBand {
     band: Vec<Bubble>,
     scratch: Vec<Bubble>,
     roadmap: Option<Roadmap>,
-    roadmap_for: (usize, f32),
+    roadmap_for: (u64, usize, f32),
     goal: Option<DVec2>,
     broken: bool,
     since_replan: u32,
@@ -202,7 +202,7 @@ impl ElasticBand {
             band: Vec::new(),
             scratch: Vec::new(),
             roadmap: None,
-            roadmap_for: (usize::MAX, 0.0),
+            roadmap_for: (u64::MAX, usize::MAX, 0.0),
             goal: None,
             broken: false,
             since_replan: 0,
@@ -238,7 +238,7 @@ impl ElasticBand {
         }
         if let Some(set) = observation.obstacles.filter(|s| !s.is_empty()) {
             let radius = observation.robot.radius() as f32;
-            let key = (set.vertices().len(), radius);
+            let key = (set.revision(), set.vertices().len(), radius);
             if self.roadmap.is_none() || self.roadmap_for != key {
                 self.roadmap = Some(Roadmap::build(
                     set,

@@ -13,7 +13,7 @@ use throng_nav::{Roadmap, RoadmapField, WaypointQuery};
 #[derive(Clone, Debug, Default)]
 pub struct RoadmapGuide {
     built: Option<(Roadmap, RoadmapField)>,
-    key: (usize, u32, [u64; 2]),
+    key: (u64, usize, u32, [u64; 2]),
     scratch: Vec<(f32, u32)>,
 }
 
@@ -32,6 +32,7 @@ impl RoadmapGuide {
             return Some(goal);
         };
         let key = (
+            set.revision(),
             set.vertices().len(),
             (radius as f32).to_bits(),
             [goal.x.to_bits(), goal.y.to_bits()],
