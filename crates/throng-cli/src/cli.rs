@@ -153,9 +153,9 @@ fn describe_estimate(e: &SizeEstimate, outputs: OutputOptions) -> String {
         }
     }
     let mut line = format!(
-        "outputs: about {} for {} agents × {} recorded states ({})",
+        "outputs: about {} for {} × {} recorded states ({})",
         human_bytes(e.total(outputs)),
-        e.agents,
+        agents(e.agents),
         e.states,
         files.join(", ")
     );
@@ -296,6 +296,15 @@ pub(crate) fn load_scene(path: &Path) -> Result<throng_scene::Scene, CliError> {
     Ok(scene)
 }
 
+/// "1 agent", "2 agents".
+fn agents(n: u64) -> String {
+    if n == 1 {
+        "1 agent".to_owned()
+    } else {
+        format!("{n} agents")
+    }
+}
+
 /// `throng run`.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     // From here on Ctrl-C stops the run between two steps instead of killing the process.
@@ -371,9 +380,9 @@ fn print_summary(s: &Summary, dir: &Path, written: &[PathBuf]) {
         StopReason::StepLimit => "--steps limit reached".to_owned(),
     };
     say!(
-        "{}: {} agents{spawned}, {} steps ({:.2} s simulated), stopped: {why}",
+        "{}: {}{spawned}, {} steps ({:.2} s simulated), stopped: {why}",
         s.scene,
-        s.agents,
+        agents(s.agents as u64),
         s.steps,
         s.sim_time
     );
@@ -387,9 +396,9 @@ fn print_summary(s: &Summary, dir: &Path, written: &[PathBuf]) {
     );
     if s.stalled > 0 {
         say!(
-            "{} of {} agents stalled at some point (no progress towards the goal for a while)",
+            "{} of {} stalled at some point (no progress towards the goal for a while)",
             s.stalled,
-            s.agents
+            agents(s.agents as u64)
         );
     }
     if s.nav_over_budget > 0 {

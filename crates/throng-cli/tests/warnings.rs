@@ -48,9 +48,9 @@ fn validate_run_and_bench_warn_of_the_same_things() {
     assert!(said
         .iter()
         .any(|w| w.contains("pref_speed 3 m/s is above max_speed")));
-    assert!(said.iter().any(
-        |w| w.contains("agents[0].goal: agent 0's goal (0, 10) (1 agent) can never be reached")
-    ));
+    assert!(said
+        .iter()
+        .any(|w| w.contains("agents[0].goal: agent 0 can never reach its goal (0, 10)")));
     let run = throng(tmp.path())
         .args(["run", "--quiet", "--steps", "2", "--out"])
         .arg(tmp.path().join("out"))

@@ -160,7 +160,10 @@ pub(crate) enum Stranded<'a> {
 struct Unreached {
     path: String,
     agents: u64,
-    first: String,
+    /// The first agent stranded, or `None` for a spawner's.
+    first: Option<u32>,
+    /// The goal, in words.
+    goal: String,
 }
 
 /// The paths of a TOML or JSON scene's goals: the keys that wrote them.
@@ -198,17 +201,19 @@ pub(crate) fn unreachable_warnings(
     };
     let mut found: Vec<Unreached> = Vec::new();
     let mut index: HashMap<String, usize> = HashMap::new();
-    let mut note = |path: String, what: String, agents: u64| match index.get(&path) {
-        Some(&i) => found[i].agents += agents,
-        None => {
-            index.insert(path.clone(), found.len());
-            found.push(Unreached {
-                path,
-                agents,
-                first: what,
-            });
-        }
-    };
+    let mut note =
+        |path: String, first: Option<u32>, goal: &Goal, agents: u64| match index.get(&path) {
+            Some(&i) => found[i].agents += agents,
+            None => {
+                index.insert(path.clone(), found.len());
+                found.push(Unreached {
+                    path,
+                    agents,
+                    first,
+                    goal: goal_phrase(goal),
+                });
+            }
+        };
     for a in agents {
         if a.plan.goals.is_empty() {
             continue;
@@ -218,8 +223,7 @@ pub(crate) fn unreachable_warnings(
         };
         for (k, goal) in a.plan.goals.iter().enumerate() {
             if !reach.reaches(&[piece], goal, a.plan.goal_radius) {
-                let what = format!("agent {}'s goal {}", a.id, describe(goal));
-                note(path(Stranded::Agent(a, k)), what, 1);
+                note(path(Stranded::Agent(a, k)), Some(a.id), goal, 1);
             }
         }
     }
@@ -230,8 +234,7 @@ pub(crate) fn unreachable_warnings(
         }
         for (k, goal) in s.plan.goals.iter().enumerate() {
             if !reach.reaches(&pieces, goal, s.plan.goal_radius) {
-                let what = format!("the spawner's goal {}", describe(goal));
-                note(path(Stranded::Spawner(i, k)), what, s.count as u64);
+                note(path(Stranded::Spawner(i, k)), None, goal, s.count as u64);
             }
         }
     }
@@ -243,19 +246,35 @@ pub(crate) fn unreachable_warnings(
     found
         .into_iter()
         .map(|u| {
-            let who = if u.agents == 1 {
-                "1 agent".to_owned()
-            } else {
-                format!("{} agents", u.agents)
+            let (who, their, start) = match (u.first, u.agents) {
+                (Some(id), 1) => (format!("agent {id}"), "its", "it starts"),
+                (Some(id), n) => (
+                    format!("{n} agents (agent {id} and {} more)", n - 1),
+                    "their",
+                    "they start",
+                ),
+                (None, n) => (
+                    format!("the spawner's {n} agents"),
+                    "their",
+                    "they are released",
+                ),
             };
             format!(
-                "{}: {} ({who}) can never be reached: no way through the free space wide \
-                 enough for an agent of radius {radius} leads there from where the agents \
-                 start (it is walled off, or only gaps narrower than an agent lead in)",
-                u.path, u.first
+                "{}: {who} can never reach {their} {}: no way through the free space wide \
+                 enough for an agent of radius {radius} leads there from where {start} (the \
+                 goal is walled off, or only gaps narrower than an agent lead to it)",
+                u.path, u.goal
             )
         })
         .collect()
+}
+
+/// `goal` in words, after "its" or "their": "goal (3, 4)", "goal circle of …".
+fn goal_phrase(goal: &Goal) -> String {
+    match goal {
+        Goal::Point(_) => format!("goal {}", describe(goal)),
+        _ => format!("goal, {}", describe(goal)),
+    }
 }
 
 /// The box round every start, spawner region and goal, m; `None` without agents.

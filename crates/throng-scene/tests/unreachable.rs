@@ -124,10 +124,10 @@ fn a_goal_walled_off_from_the_start_is_warned_of() {
     .unwrap();
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(
-        w[0].starts_with("agents[0].goals[1]: agent 0's goal (-10, 10)"),
+        w[0].starts_with("agents[0].goals[1]: agent 0 can never reach its goal (-10, 10)"),
         "{w:?}"
     );
-    assert!(w[0].contains("can never be reached"), "{w:?}");
+    assert!(w[0].contains("from where it starts"), "{w:?}");
     assert!(w[0].contains("radius 0.4 m"), "{w:?}");
     // The agent that starts inside the pocket can reach its goal there, and nothing else.
     let w = split_room(
@@ -147,10 +147,12 @@ fn a_door_narrower_than_the_agents_is_warned_of_and_a_wide_one_is_not() {
     let w = split_room(0.5, crowd).unwrap();
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(
-        w[0].starts_with("groups[0].goal: agent 0's goal the rectangle"),
+        w[0].starts_with(
+            "groups[0].goal: 25 agents (agent 0 and 24 more) can never reach their goal, \
+             the rectangle from (10, -2) to (12, 2): no way"
+        ),
         "{w:?}"
     );
-    assert!(w[0].contains("(25 agents)"), "{w:?}");
     // 0.9 m of door is enough.
     assert_eq!(split_room(0.9, crowd).unwrap(), Vec::<String>::new());
     // A spawner behind the narrow door: its agents are counted.
@@ -158,10 +160,11 @@ fn a_door_narrower_than_the_agents_is_warned_of_and_a_wide_one_is_not() {
                    count = 7\nrate = 1\ngoal = [12, 0]\n";
     let w = split_room(0.5, spawner).unwrap();
     assert!(
-        w[0].starts_with("spawners[0].goal: the spawner's goal (12, 0)"),
+        w[0].starts_with(
+            "spawners[0].goal: the spawner's 7 agents can never reach their goal (12, 0)"
+        ),
         "{w:?}"
     );
-    assert!(w[0].contains("(7 agents)"), "{w:?}");
     assert_eq!(split_room(0.9, spawner).unwrap(), Vec::<String>::new());
 }
 
@@ -212,11 +215,11 @@ fn a_steersuite_goal_walled_off_is_warned_of_too() {
     let stranded: Vec<&String> = scene
         .warnings
         .iter()
-        .filter(|w| w.contains("can never be reached"))
+        .filter(|w| w.contains("can never reach"))
         .collect();
     assert_eq!(stranded.len(), 1, "{:?}", scene.warnings);
     assert!(
-        stranded[0].starts_with("agent 0, goal 1: agent 0's goal"),
+        stranded[0].starts_with("agent 0, goal 1: agent 0 can never reach its goal"),
         "{stranded:?}"
     );
 }
