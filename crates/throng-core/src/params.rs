@@ -38,6 +38,11 @@ macro_rules! agent_param_fields {
             /// Layers the agent avoids: it ignores agents whose layers do not meet this mask.
             /// Default all.
             avoid_mask: u32 = u32::MAX, 0..=u32::MAX, "";
+            /// Locked (kinematic): the agent moves exactly at its preferred velocity (up to
+            /// `max_speed`), never yields and is never pushed; in Throng mode the agents
+            /// round it take all of the avoidance between them. For a player or a vehicle
+            /// the game drives. Default false.
+            locked: bool = false, false..=true, "";
         }
     };
 }
@@ -251,6 +256,27 @@ impl Ranged for f32 {
         unit: &'static str,
     ) -> Result<(), ParamError> {
         check(field, self, range, unit)
+    }
+}
+
+impl Ranged for bool {
+    fn check_range(
+        self,
+        field: &'static str,
+        range: RangeInclusive<bool>,
+        _unit: &'static str,
+    ) -> Result<(), ParamError> {
+        if range.contains(&self) {
+            Ok(())
+        } else {
+            Err(ParamError {
+                field,
+                value: self as u8 as f32,
+                min: *range.start() as u8 as f32,
+                max: *range.end() as u8 as f32,
+                unit: "",
+            })
+        }
     }
 }
 

@@ -644,7 +644,13 @@ pub fn step(
             // 2b. Clearance: reads the agent neighbour list; writes how far nobody is.
             let clear = clearance(agents, grid, e, scratch);
             // 2c. Velocity: reads the neighbour lists, the entries and the preferred velocity;
-            //     writes the ORCA velocity (half-planes, contact lines, linear program).
+            //     writes the ORCA velocity (half-planes, contact lines, linear program). A
+            //     locked agent takes its preferred velocity as it is (up to its max speed).
+            let i = grid.agent_of_entry()[e] as usize;
+            if agents.params[i].locked {
+                let p = &agents.params[i];
+                return (agents.pref_velocity[i].clamp_length_max(p.max_speed), clear);
+            }
             let velocity = solve_agent(agents, obstacles, grid, params, e, scratch);
             // 2d. Keep off obstacles (Throng mode): reads that velocity and the obstacle
             //     neighbours; writes the corrected velocity.

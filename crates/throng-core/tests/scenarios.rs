@@ -577,3 +577,52 @@ fn agents_a_hair_apart_separate_without_a_nan() {
         }
     }
 }
+
+#[test]
+fn a_locked_player_crossing_an_oncoming_crowd_keeps_its_path_exactly() {
+    // The player walks along y = 0 at 1.2 m/s through 30 agents coming the other way;
+    // locked, it deviates by nothing, and the crowd takes all of the avoidance.
+    for rvo2 in [false, true] {
+        let mut w = steersuite_world(rvo2, 1.5);
+        let player = w
+            .add_agent_with(
+                Vec2::new(-8.0, 0.0),
+                &AgentParams {
+                    locked: true,
+                    ..*w.agent_defaults()
+                },
+            )
+            .unwrap();
+        let mut crowd = Vec::new();
+        for k in 0..30 {
+            let p = Vec2::new(4.0 + (k / 6) as f32 * 1.3, -3.0 + (k % 6) as f32 * 1.2);
+            crowd.push(w.add_agent(p).unwrap());
+        }
+        let command = Vec2::new(1.2, 0.0);
+        let mut expected = w.position(player).unwrap();
+        let mut closest = f32::INFINITY;
+        for _ in 0..300 {
+            w.set_pref_velocity(player, command).unwrap();
+            for &c in &crowd {
+                let ahead = w.position(c).unwrap() - Vec2::new(20.0, 0.0);
+                steer(&mut w, c, ahead);
+            }
+            w.step();
+            expected += command * 0.05;
+            let p = w.position(player).unwrap();
+            assert_eq!(p, expected, "rvo2 {rvo2}: the player left its path");
+            for &c in &crowd {
+                closest = closest.min(w.position(c).unwrap().distance(p));
+            }
+        }
+        assert!(all_finite(&w));
+        if !rvo2 {
+            // The crowd made way: nobody pressed into the player by more than 5 % of the
+            // radius sum.
+            assert!(
+                closest > 0.95,
+                "an agent came within {closest} m of the player"
+            );
+        }
+    }
+}

@@ -27,12 +27,15 @@ fn agent_params() -> impl Strategy<Value = AgentParams> {
         // Mostly the default priority and layers; sometimes others.
         prop_oneof![3 => Just(1.0f32), 1 => 0.0f32..5.0],
         prop_oneof![3 => Just((1u32, u32::MAX)), 1 => (1u32..4, 0u32..4)],
+        // Now and then a locked agent.
+        prop_oneof![5 => Just(false), 1 => Just(true)],
     )
         .prop_map(
             |(
                 (radius, max_speed, neighbor_dist, max_neighbors, th, tho),
                 priority,
                 (layer, avoid_mask),
+                locked,
             )| {
                 AgentParams {
                     radius,
@@ -44,6 +47,7 @@ fn agent_params() -> impl Strategy<Value = AgentParams> {
                     priority,
                     layer,
                     avoid_mask,
+                    locked,
                 }
             },
         )

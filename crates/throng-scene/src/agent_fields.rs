@@ -36,6 +36,18 @@ impl FieldValue for f32 {
     }
 }
 
+impl FieldValue for bool {
+    fn check(
+        self,
+        _r: &Resolver<'_, '_>,
+        _path: &str,
+        _range: RangeInclusive<bool>,
+        _unit: &'static str,
+    ) -> Result<(), SceneError> {
+        Ok(())
+    }
+}
+
 impl FieldValue for u32 {
     fn check(
         self,

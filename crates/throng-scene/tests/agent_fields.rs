@@ -16,10 +16,13 @@ fn fields(p: &AgentParams) -> serde_json::Map<String, Value> {
     }
 }
 
-/// A value for `name` inside its range and unlike its default (half of it, or 1 for 0),
-/// as a TOML literal.
+/// A value for `name` inside its range and unlike its default (half of it, 1 for 0, the
+/// other truth value), as a TOML literal.
 fn other_value(name: &str) -> Value {
     let default = fields(&AgentParams::default())[name].clone();
+    if let Value::Bool(b) = default {
+        return Value::Bool(!b);
+    }
     match default.as_u64() {
         Some(0) => Value::from(1u64),
         Some(u) => Value::from(u / 2),
@@ -111,6 +114,9 @@ fn every_bounded_agent_param_is_refused_beyond_its_range_where_it_is_written() {
         for &field in AgentParams::FIELDS {
             // A probe too large for every bounded field; an unbounded u32 has no such value.
             let default = fields(&AgentParams::default())[field].clone();
+            if default.is_boolean() {
+                continue;
+            }
             let too_big = if default.is_u64() {
                 let mut map = fields(&AgentParams::default());
                 map.insert(field.into(), Value::from(u32::MAX));

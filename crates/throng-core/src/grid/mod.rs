@@ -460,7 +460,12 @@ impl Grid {
                     order: agents.seq[i],
                 };
                 extra[k] = EntryExtra {
-                    priority: agents.params[i].priority,
+                    // A locked agent never yields: an infinite priority to its partners.
+                    priority: if agents.params[i].locked {
+                        f32::INFINITY
+                    } else {
+                        agents.params[i].priority
+                    },
                     layer: agents.params[i].layer,
                     avoid_mask: agents.params[i].avoid_mask,
                 };
