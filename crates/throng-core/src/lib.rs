@@ -69,8 +69,8 @@ pub use grid::{AgentNeighbor, Grid, GridEntry, QueryScratch};
 pub use handle::{AgentHandle, NoSuchAgent};
 pub use math::{abs_sq, det, dot, normalize, scale};
 pub use obstacles::{
-    segment_distance_sq, validate_polygon, DiscContact, ObstacleEditError, ObstacleError,
-    ObstacleHandle, ObstacleKind, ObstacleSet, ObstacleVertex, RayHit, Winding,
+    segment_distance_sq, validate_polygon, DiscContact, NearestObstacle, ObstacleEditError,
+    ObstacleError, ObstacleHandle, ObstacleKind, ObstacleSet, ObstacleVertex, RayHit, Winding,
 };
 pub use params::{limits, AgentParams, ParamError, StepParams};
 pub use pipeline::{find_neighbors, keep_off_obstacles, rebuild_index, solve_agent, Scratch};

@@ -239,4 +239,34 @@ mod tests {
         assert!(set.is_empty() && set.vertices().is_empty());
         assert_eq!(seen(&set), seen(&ObstacleSet::new()));
     }
+
+    #[test]
+    fn the_nearest_obstacle_is_the_one_a_search_of_every_edge_finds() {
+        let mut set = ObstacleSet::new();
+        let mut handles = Vec::new();
+        for k in 0..30 {
+            let (x, y) = ((k % 6) as f32 * 4.0, (k / 6) as f32 * 4.0);
+            handles.push(set.add(&square(x, y, 1.0), ObstacleKind::Solid).unwrap());
+        }
+        set.remove(handles[7]).unwrap();
+        let mut seed = 7u32;
+        let mut next = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        for _ in 0..500 {
+            let p = Vec2::new(next() * 60.0 - 20.0, next() * 60.0 - 20.0);
+            let found = set.nearest_obstacle(p).unwrap();
+            let brute = set.distance_to_edges(p);
+            assert!(
+                (found.distance - brute).abs() <= 1e-4 * (1.0 + brute),
+                "{p}"
+            );
+            assert!((found.point.distance(p) - found.distance).abs() < 1e-3);
+            assert_eq!(set.index_of(found.handle), Some(found.index));
+        }
+        // Far away it still finds one; an empty set finds none.
+        assert!(set.nearest_obstacle(Vec2::splat(1e6)).is_some());
+        assert!(ObstacleSet::new().nearest_obstacle(Vec2::ZERO).is_none());
+    }
 }

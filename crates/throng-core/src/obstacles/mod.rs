@@ -18,7 +18,7 @@ mod polygon;
 mod queries;
 
 pub use polygon::{validate_polygon, ObstacleError, ObstacleKind, Winding};
-pub use queries::{DiscContact, RayHit};
+pub use queries::{DiscContact, NearestObstacle, RayHit};
 
 use crate::handle::{AgentHandle, HandleMap};
 use crate::math::{abs_sq, dot, left_of, normalize, scale};
