@@ -69,6 +69,8 @@ struct PlanState {
     /// A stalled direct agent follows the roadmap until it sees its goal (only with
     /// [`NavConfig::help_stalled`]).
     direct_detour: bool,
+    /// The point the agent walked at in the last update, if it walked at a point.
+    waypoint: Option<Vec2>,
 }
 
 impl PlanState {
@@ -82,6 +84,7 @@ impl PlanState {
             detour_until: f64::NEG_INFINITY,
             avoid: None,
             direct_detour: false,
+            waypoint: None,
         }
     }
 
@@ -217,6 +220,14 @@ impl Navigator {
         s.plan.goals.get(s.current).copied()
     }
 
+    /// The point `agent` walked at in the last [`Navigator::update`], m, for drawing: its
+    /// goal's target when it walks straight at it, the next roadmap node (or the goal, once
+    /// in sight) otherwise; `None` while it follows a flow field's directions, stands still
+    /// or has no plan.
+    pub fn waypoint(&self, agent: AgentHandle) -> Option<Vec2> {
+        self.state(agent)?.waypoint
+    }
+
     /// Whether `agent` has reached its last goal at least once.
     pub fn finished(&self, agent: AgentHandle) -> bool {
         self.state(agent).is_some_and(|s| s.finished)
@@ -238,7 +249,8 @@ impl Navigator {
     /// appended to `events`.
     ///
     /// Roadmaps and flow fields are built from `world.obstacles()` the first time an agent
-    /// needs them, and rebuilt if obstacles have been added since.
+    /// needs them, and rebuilt if the obstacles have changed since (added, removed or
+    /// moved: see [`ObstacleSet::revision`](throng_core::ObstacleSet::revision)).
     pub fn update(&mut self, world: &mut World, events: &mut NavEvents) {
         self.guidance.sync(world.obstacles());
         self.guidance.begin_update();
@@ -260,6 +272,7 @@ impl Navigator {
                 gone.push(handle);
                 continue;
             };
+            state.waypoint = None;
             match state.arrive(handle, position, events) {
                 Arrival::Nowhere => {
                     let _ = world.set_pref_velocity(handle, Vec2::ZERO);
@@ -301,6 +314,11 @@ impl Navigator {
                 Some(Steer {
                     heading, remaining, ..
                 }) => (heading_velocity(heading, position, speed), remaining),
+            };
+            state.waypoint = match steer.map(|s| s.heading) {
+                None => Some(goal.target()),
+                Some(Heading::Goal(q) | Heading::Toward(q)) => Some(q),
+                Some(Heading::Along(_)) => None,
             };
             let far = straight > config.stall.far_factor * state.plan.goal_radius.max(radius);
             if state

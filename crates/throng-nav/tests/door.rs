@@ -96,6 +96,19 @@ fn agents_take_a_door_while_it_is_open_and_go_round_while_it_is_shut() {
     world.set_obstacle_vertices(handle, &door(true)).unwrap();
     let y = walk(&mut world, &mut nav, |_, _| {});
     assert!(round_the_end(y), "shut: crossed at y = {y}");
+    // What a game would draw: the first waypoint of a walk round the wall is a node by the
+    // far gap, not the goal.
+    let h = world.add_agent(Vec2::new(-6.0, 0.0)).unwrap();
+    let mut plan = AgentPlan::to_point(Vec2::new(6.0, 0.0), 1.2, 0.3);
+    plan.navigation = Navigation::Roadmap;
+    nav.set_plan(h, plan);
+    assert_eq!(nav.waypoint(h), None, "no update yet");
+    nav.update(&mut world, &mut NavEvents::default());
+    let w = nav.waypoint(h).expect("a waypoint");
+    assert!(w.y > 5.0 && w.x < 0.5, "first waypoint {w}");
+    nav.remove(h);
+    world.remove_agent(h).unwrap();
+    assert_eq!(nav.waypoint(h), None);
 
     world.set_obstacle_vertices(handle, &door(false)).unwrap();
     let y = walk(&mut world, &mut nav, |_, _| {});
