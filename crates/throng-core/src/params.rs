@@ -39,9 +39,10 @@ macro_rules! agent_param_fields {
             /// Default all.
             avoid_mask: u32 = u32::MAX, 0..=u32::MAX, "";
             /// Locked (kinematic): the agent moves exactly at its preferred velocity (up to
-            /// `max_speed`), never yields and is never pushed; in Throng mode the agents
-            /// round it take all of the avoidance between them. For a player or a vehicle
-            /// the game drives. Default false.
+            /// `max_speed`), never yields and is never pushed, and the agents round it take
+            /// all of the avoidance between them. Obstacles do not stop it either: keeping
+            /// a locked agent out of walls is the game's business. For a player or a
+            /// vehicle the game drives; with a zero velocity, a paused agent. Default false.
             locked: bool = false, false..=true, "";
         }
     };

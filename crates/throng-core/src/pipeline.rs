@@ -407,12 +407,12 @@ fn leans_right(
 }
 
 /// The share of the avoidance an agent in layers `layer` with priority `mine` takes on
-/// against the agent described by `theirs`: all of it if the other does not avoid it, one
-/// half in RVO2-compatible mode, else by priority ([`responsibility`]).
+/// against the agent described by `theirs`: all of it if the other does not avoid it or is
+/// locked, one half in RVO2-compatible mode, else by priority ([`responsibility`]).
 #[inline(always)]
 fn share_of(layer: u32, mine: f32, theirs: &EntryExtra, params: &StepParams) -> f32 {
-    if theirs.avoid_mask & layer == 0 {
-        // The other does not avoid this agent: all the avoidance is ours.
+    if theirs.avoid_mask & layer == 0 || theirs.priority == f32::INFINITY {
+        // The other does not avoid this agent, or is locked: all the avoidance is ours.
         1.0
     } else if params.rvo2_compatible {
         0.5

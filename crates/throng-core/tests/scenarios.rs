@@ -616,13 +616,11 @@ fn a_locked_player_crossing_an_oncoming_crowd_keeps_its_path_exactly() {
             }
         }
         assert!(all_finite(&w));
-        if !rvo2 {
-            // The crowd made way: nobody pressed into the player by more than 5 % of the
-            // radius sum.
-            assert!(
-                closest > 0.95,
-                "an agent came within {closest} m of the player"
-            );
-        }
+        // The crowd made way, in both modes: nobody pressed into the player by more than
+        // 1 % of the radius sum.
+        assert!(
+            closest > 0.99,
+            "rvo2 {rvo2}: an agent came within {closest} m of the player"
+        );
     }
 }

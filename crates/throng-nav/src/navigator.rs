@@ -221,9 +221,9 @@ impl Navigator {
     }
 
     /// The point `agent` walked at in the last [`Navigator::update`], m, for drawing: its
-    /// goal's target when it walks straight at it, the next roadmap node (or the goal, once
-    /// in sight) otherwise; `None` while it follows a flow field's directions, stands still
-    /// or has no plan.
+    /// goal's target when it walks straight at it (also once there, holding its place),
+    /// the next roadmap node (or the goal, once in sight) otherwise; `None` while it
+    /// follows a flow field's directions, has no goal left or has no plan.
     pub fn waypoint(&self, agent: AgentHandle) -> Option<Vec2> {
         self.state(agent)?.waypoint
     }

@@ -4,8 +4,8 @@
 //! obstacles in the same order would give.
 
 use super::{
-    bounds_of, edge_of, validate_polygon, vertex_records, ObstacleEditError, ObstacleHandle,
-    ObstacleSet, FREE_LEAF,
+    bounds_of, edge_of, next_revision, validate_polygon, vertex_records, ObstacleEditError,
+    ObstacleHandle, ObstacleSet, FREE_LEAF,
 };
 use glam::Vec2;
 use parry2d::bounding_volume::Aabb;
@@ -47,7 +47,7 @@ impl ObstacleSet {
                 *b -= 1;
             }
         }
-        self.revision += 1;
+        self.revision = next_revision();
         Ok(())
     }
 
@@ -73,7 +73,7 @@ impl ObstacleSet {
         if let Some(leaf) = self.solid_leaf(k as u32) {
             self.solids.get_or_insert_with(Bvh::new).insert(leaf, slot);
         }
-        self.revision += 1;
+        self.revision = next_revision();
         Ok(())
     }
 
@@ -197,7 +197,7 @@ mod tests {
         set.set_vertices(handles[0], &triangle).unwrap();
         let bigger = square(-2.5, 2.0, 2.0);
         set.set_vertices(handles[4], &bigger).unwrap();
-        assert_eq!(set.revision(), before + 3);
+        assert!(set.revision() > before);
         let mut fresh = ObstacleSet::new();
         fresh.add(&triangle, ObstacleKind::Solid).unwrap();
         fresh.add(&shapes[2], ObstacleKind::Solid).unwrap();
@@ -268,5 +268,39 @@ mod tests {
         // Far away it still finds one; an empty set finds none.
         assert!(set.nearest_obstacle(Vec2::splat(1e6)).is_some());
         assert!(ObstacleSet::new().nearest_obstacle(Vec2::ZERO).is_none());
+    }
+
+    #[test]
+    fn a_ray_through_a_corner_names_the_lowest_edge_however_the_set_was_built() {
+        let one_by_one = {
+            let mut set = ObstacleSet::new();
+            set.add(&square(0.0, 0.0, 1.0), ObstacleKind::Solid)
+                .unwrap();
+            set
+        };
+        let mut at_once = ObstacleSet::new();
+        let s = square(0.0, 0.0, 1.0);
+        at_once
+            .add_all([(s.as_slice(), ObstacleKind::Solid)])
+            .unwrap();
+        let mut edited = ObstacleSet::new();
+        let first = edited
+            .add(&square(5.0, 5.0, 1.0), ObstacleKind::Solid)
+            .unwrap();
+        edited.add(&s, ObstacleKind::Solid).unwrap();
+        edited.remove(first).unwrap();
+        for set in [&one_by_one, &at_once, &edited] {
+            let hit = set.cast_ray(Vec2::new(-9.0, 0.0), Vec2::X, 20.0).unwrap();
+            assert_eq!((hit.edge, hit.distance), (0, 9.0));
+        }
+        // A ray starting on an edge reports a distance of plain 0.
+        let hit = one_by_one
+            .cast_ray(Vec2::new(0.5, 0.0), Vec2::Y, 5.0)
+            .unwrap();
+        assert!(hit.distance == 0.0 && hit.distance.is_sign_positive());
+        // Adding nothing changes nothing.
+        let before = at_once.revision();
+        at_once.add_all(std::iter::empty()).unwrap();
+        assert_eq!(at_once.revision(), before);
     }
 }

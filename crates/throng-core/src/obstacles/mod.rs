@@ -85,6 +85,12 @@ pub struct ObstacleSet {
 /// A leaf of the edge index that no edge uses.
 const FREE_LEAF: u32 = u32::MAX;
 
+/// A revision no set of this process has had.
+fn next_revision() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
 /// A handle to one obstacle of a set. It stays valid, whatever is added or removed around
 /// it, until its obstacle is removed; after that it is refused, never aliased to another.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -165,6 +171,9 @@ impl ObstacleSet {
         for (i, (vertices, kind)) in polygons.iter().enumerate() {
             validate_polygon(vertices, *kind).map_err(|e| (i, e))?;
         }
+        if polygons.is_empty() {
+            return Ok(Vec::new());
+        }
         let first = self.polygons.len();
         for (vertices, kind) in polygons {
             self.push_polygon(vertices, kind);
@@ -193,7 +202,7 @@ impl ObstacleSet {
         if kind == ObstacleKind::Boundary {
             self.boundaries.push(id);
         }
-        self.revision += 1;
+        self.revision = next_revision();
         id
     }
 
@@ -236,7 +245,10 @@ impl ObstacleSet {
     }
 
     /// A number that every change of the set (an obstacle added, removed or reshaped)
-    /// increases: a cache built at one revision is stale at any other.
+    /// replaces with one never used before by any set of the process (0 for an empty set
+    /// never changed): a cache built at one revision is stale at any other, even one kept
+    /// for another set or a clone edited since. Revisions only tell states apart; they do
+    /// not affect any result.
     pub fn revision(&self) -> u64 {
         self.revision
     }

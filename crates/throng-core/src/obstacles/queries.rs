@@ -129,9 +129,14 @@ impl ObstacleSet {
             if t < best_t || (t == best_t && edge < best_edge) {
                 best.set((t, edge));
             }
-            Some(t)
+            // The index visits only boxes the ray enters before the bound handed back: a
+            // bound a little past `t` keeps the edges that tie with it in the search, so
+            // that the lowest of them wins whatever the tree's shape.
+            Some(t + t.abs() * 4.0 * f32::EPSILON + f32::MIN_POSITIVE)
         });
         let (distance, edge) = best.get();
+        // No negative zero from a ray that starts on an edge.
+        let distance = if distance == 0.0 { 0.0 } else { distance };
         (edge != u32::MAX).then_some(RayHit { distance, edge })
     }
 }
@@ -358,7 +363,8 @@ pub struct NearestObstacle {
 impl ObstacleSet {
     /// The obstacle whose outline passes nearest `p`, the nearest point of it and the
     /// distance, through the edges' index (a search that widens fourfold until it finds an
-    /// edge within its reach); `None` without obstacles. Of edges equally near, the lowest
+    /// edge within its reach, then, far beyond the world, every edge); `None` without
+    /// obstacles or for a point that is not finite. Of edges equally near, the lowest
     /// vertex index wins. A point inside a solid is measured to the solid's outline.
     pub fn nearest_obstacle(&self, p: Vec2) -> Option<NearestObstacle> {
         let bvh = self.bvh.as_ref()?;
@@ -390,10 +396,25 @@ impl ObstacleSet {
                         distance: d_sq.sqrt(),
                     });
                 }
-                _ if reach >= 4e7 => return None,
+                _ if reach >= 4e7 => break,
                 _ => reach *= 4.0,
             }
         }
+        // Farther than any box the search tried: every edge.
+        let (d_sq, e, q) = (0..self.vertices.len() as u32)
+            .map(|e| {
+                let v = &self.vertices[e as usize];
+                let q = closest_on_segment(p, v.point, self.vertices[v.next as usize].point);
+                (abs_sq(p - q), e, q)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))?;
+        let index = self.vertices[e as usize].obstacle as usize;
+        Some(NearestObstacle {
+            handle: self.handle_of(index),
+            index,
+            point: q,
+            distance: d_sq.sqrt(),
+        })
     }
 }
 
