@@ -4,6 +4,7 @@
 use crate::agents::AgentColumns;
 use crate::grid::Grid;
 use crate::handle::{AgentHandle, HandleMap, NoSuchAgent};
+use crate::math::abs_sq;
 use crate::obstacles::{
     ObstacleEditError, ObstacleError, ObstacleHandle, ObstacleKind, ObstacleSet,
 };
@@ -139,6 +140,9 @@ pub struct World {
     buffers: StepBuffers,
     next_seq: u32,
     steps: u64,
+    /// Whether agents were added, removed or moved since the grid last indexed them (the
+    /// grid then no longer answers [`World::agents_within`]).
+    index_stale: bool,
     /// The simulated time and the step count when the time step last changed: the time is
     /// that plus the steps since at the current time step, exact whatever came before.
     time_base: (f64, u64),
@@ -164,6 +168,7 @@ impl World {
             buffers: StepBuffers::default(),
             next_seq: 0,
             steps: 0,
+            index_stale: true,
             time_base: (0.0, 0),
         })
     }
@@ -227,6 +232,7 @@ impl World {
         self.next_seq += 1;
         self.agents
             .push(position, params, seq, handle.into_raw_parts().0);
+        self.index_stale = true;
         Ok(handle)
     }
 
@@ -247,6 +253,7 @@ impl World {
         if let Some(moved) = self.agents.swap_remove(dense) {
             self.handles.relocate(moved, dense as u32);
         }
+        self.index_stale = true;
         Ok(())
     }
 
@@ -275,6 +282,7 @@ impl World {
         position_ok(position)?;
         let i = self.handles.get(handle)?;
         self.agents.position[i] = position;
+        self.index_stale = true;
         Ok(())
     }
 
@@ -513,6 +521,7 @@ impl World {
             &mut self.buffers,
         );
         self.steps += 1;
+        self.index_stale = false;
     }
 
     /// The agent neighbours that the next step will consider for `handle`, nearest first.
@@ -534,6 +543,47 @@ impl World {
                 self.handles.handle_of(self.agents.slot[j])
             })
             .collect())
+    }
+
+    /// The agents whose centres lie within `radius` (m) of `center`, nearest first (ties in
+    /// the order the agents were added), on a read-only world. After a step this asks the
+    /// step's own neighbour index, allowing for how far agents moved since it was built;
+    /// after agents were added, removed or moved by hand since, it scans every agent.
+    pub fn agents_within(&self, center: Vec2, radius: f32) -> Vec<AgentHandle> {
+        let mut found: Vec<(f32, u32, usize)> = Vec::new();
+        if !(center.is_finite() && radius >= 0.0) {
+            return Vec::new();
+        }
+        let radius_sq = radius * radius;
+        if self.index_stale {
+            for (i, p) in self.agents.position.iter().enumerate() {
+                let d = abs_sq(*p - center);
+                if d <= radius_sq {
+                    found.push((d, self.agents.seq[i], i));
+                }
+            }
+        } else {
+            // Since the index was built an agent moved by at most its step and a capped push
+            // of the same length.
+            let moved = 2.0 * self.agents.summary().fastest * self.params.time_step * 1.001;
+            let entries = self.grid.entries();
+            let agent_of_entry = self.grid.agent_of_entry();
+            self.grid
+                .for_each_run_near(center, radius, moved, |start, end| {
+                    for e in start..end {
+                        let d = abs_sq(entries[e].position - center);
+                        if d <= radius_sq {
+                            let i = agent_of_entry[e] as usize;
+                            found.push((d, self.agents.seq[i], i));
+                        }
+                    }
+                });
+        }
+        found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        found
+            .into_iter()
+            .map(|(_, _, i)| self.handles.handle_of(self.agents.slot[i]))
+            .collect()
     }
 
     /// Read access to the columns, for tools that process all agents at once.

@@ -141,3 +141,49 @@ fn many_preferred_velocities_at_once_are_checked_and_name_the_bad_agent() {
     world.step();
     assert!(world.positions().iter().all(|p| p.is_finite()));
 }
+
+#[test]
+fn agents_within_a_disc_are_found_from_the_index_and_without_it_alike() {
+    use throng_core::glam::Vec2;
+    use throng_core::World;
+    // A crowd that has stepped (the index answers), then an agent added and one moved by
+    // hand (a scan answers): both agree with a brute-force search.
+    let mut w = World::with_time_step(0.25).unwrap();
+    let mut handles = Vec::new();
+    for k in 0..200 {
+        let p = Vec2::new((k % 20) as f32 * 3.3 - 30.0, (k / 20) as f32 * 3.1 - 15.0);
+        let h = w.add_agent(p).unwrap();
+        w.set_pref_velocity(
+            h,
+            Vec2::new(((k * 7) % 5) as f32 - 2.0, ((k * 3) % 5) as f32 - 2.0),
+        )
+        .unwrap();
+        handles.push(h);
+    }
+    let brute = |w: &World, c: Vec2, r: f32| {
+        let mut all: Vec<_> = w
+            .handles()
+            .map(|h| (w.position(h).unwrap().distance_squared(c), h))
+            .filter(|(d, _)| *d <= r * r)
+            .collect();
+        all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        all.into_iter().map(|(_, h)| h).collect::<Vec<_>>()
+    };
+    let probes = [
+        (Vec2::ZERO, 7.0),
+        (Vec2::new(-20.0, 5.0), 12.5),
+        (Vec2::new(50.0, 50.0), 3.0),
+    ];
+    for _ in 0..20 {
+        w.step();
+        for (c, r) in probes {
+            assert_eq!(w.agents_within(c, r), brute(&w, c, r));
+        }
+    }
+    let extra = w.add_agent(Vec2::new(0.5, 0.5)).unwrap();
+    w.set_position(handles[3], Vec2::new(-0.5, 0.0)).unwrap();
+    for (c, r) in probes {
+        assert_eq!(w.agents_within(c, r), brute(&w, c, r));
+    }
+    assert!(w.agents_within(Vec2::ZERO, 7.0).contains(&extra));
+}
