@@ -100,6 +100,12 @@ impl PlanState {
 /// What happened to agents during one [`Navigator::update`].
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct NavEvents {
+    /// The world's step count ([`World::steps`]) when the update ran: every event below
+    /// happened at this step.
+    pub step: u64,
+    /// Goals reached: `(agent, k)` when the agent reached goal `k` of its sequence and moved
+    /// on to the next, or finished its sequence.
+    pub reached: Vec<(AgentHandle, usize)>,
     /// Agents that reached their last goal for the first time.
     pub finished: Vec<AgentHandle>,
     /// Agents removed from the world because they arrived with [`OnArrival::Remove`].
@@ -117,6 +123,7 @@ pub struct NavEvents {
 impl NavEvents {
     /// Empties every list, keeping their memory.
     pub fn clear(&mut self) {
+        self.reached.clear();
         self.finished.clear();
         self.removed.clear();
         self.stalled.clear();
@@ -252,6 +259,7 @@ impl Navigator {
     /// needs them, and rebuilt if the obstacles have changed since (added, removed or
     /// moved: see [`ObstacleSet::revision`](throng_core::ObstacleSet::revision)).
     pub fn update(&mut self, world: &mut World, events: &mut NavEvents) {
+        events.step = world.steps();
         self.guidance.sync(world.obstacles());
         self.guidance.begin_update();
         let now = world.time();
@@ -362,15 +370,24 @@ impl PlanState {
             let before = self.current;
             if self.current < last {
                 self.current += 1;
+                events.reached.push((handle, before));
             } else {
-                if !self.finished {
+                let first = !self.finished;
+                if first {
                     self.finished = true;
                     events.finished.push(handle);
                 }
                 match self.plan.on_arrival {
                     OnArrival::Stop => {}
                     OnArrival::Next => self.current = 0,
-                    OnArrival::Remove => return Arrival::Left,
+                    OnArrival::Remove => {
+                        events.reached.push((handle, before));
+                        return Arrival::Left;
+                    }
+                }
+                // Once on stopping there; on every lap of a patrol.
+                if first || self.current != before {
+                    events.reached.push((handle, before));
                 }
             }
             if self.current != before {
@@ -483,6 +500,48 @@ mod tests {
         assert_eq!(events.finished, [a]);
         assert_eq!(events.removed, [a]);
         assert!(!world.contains(a));
+    }
+
+    #[test]
+    fn goals_reached_are_events_with_their_step() {
+        let mut world = World::default();
+        let patrol = world.add_agent(Vec2::ZERO).unwrap();
+        let stop = world.add_agent(Vec2::new(0.0, -20.0)).unwrap();
+        let mut nav = Navigator::new();
+        let plan = |goals: Vec<Goal>, on_arrival| AgentPlan {
+            goals,
+            on_arrival,
+            navigation: Navigation::Direct,
+            pref_speed: 1.0,
+            goal_radius: 0.5,
+        };
+        let square = vec![
+            Goal::Point(Vec2::new(3.0, 0.0)),
+            Goal::Point(Vec2::new(3.0, 3.0)),
+        ];
+        nav.set_plan(patrol, plan(square, OnArrival::Next));
+        nav.set_plan(
+            stop,
+            plan(vec![Goal::Point(Vec2::new(2.0, -20.0))], OnArrival::Stop),
+        );
+        let mut events = NavEvents::default();
+        let mut log: Vec<(u64, AgentHandle, usize)> = Vec::new();
+        for _ in 0..150 {
+            events.clear();
+            nav.update(&mut world, &mut events);
+            assert_eq!(events.step, world.steps());
+            log.extend(events.reached.iter().map(|&(h, k)| (events.step, h, k)));
+            world.step();
+        }
+        // The patrol reaches 0, 1, 0, 1, … at rising steps; the other reaches its goal once.
+        let laps: Vec<usize> = log.iter().filter(|e| e.1 == patrol).map(|e| e.2).collect();
+        assert!(laps.len() >= 4, "{log:?}");
+        assert!(
+            laps.iter().enumerate().all(|(i, &k)| k == i % 2),
+            "{laps:?}"
+        );
+        assert_eq!(log.iter().filter(|e| e.1 == stop).count(), 1, "{log:?}");
+        assert!(log.windows(2).all(|w| w[0].0 <= w[1].0));
     }
 
     /// A world of 0.5 m agents, 0.1 s steps, short horizons.
