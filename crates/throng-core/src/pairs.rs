@@ -6,19 +6,12 @@ use crate::math::normalize;
 use glam::Vec2;
 
 /// The share of the avoidance an agent of priority `mine` takes on against one of priority
-/// `theirs`: `theirs / (mine + theirs)`, one half between equals (RVO2's reciprocity). A
-/// locked agent counts as of infinite priority: it takes none, and the other takes all.
+/// `theirs`: `theirs / (mine + theirs)`, one half between equals (RVO2's reciprocity).
 #[inline(always)]
 pub fn responsibility(mine: f32, theirs: f32) -> f32 {
     if mine == theirs {
         // Between equals, without a division (`p / (p + p)` is one half anyway).
         return 0.5;
-    }
-    if theirs == f32::INFINITY {
-        return 1.0;
-    }
-    if mine == f32::INFINITY {
-        return 0.0;
     }
     let total = mine + theirs;
     if total > 0.0 {

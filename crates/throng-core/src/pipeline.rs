@@ -407,12 +407,13 @@ fn leans_right(
 }
 
 /// The share of the avoidance an agent in layers `layer` with priority `mine` takes on
-/// against the agent described by `theirs`: all of it if the other does not avoid it or is
-/// locked, one half in RVO2-compatible mode, else by priority ([`responsibility`]).
+/// against the agent described by `theirs`: all of it if the other does not avoid it (a
+/// locked agent avoids nobody), one half in RVO2-compatible mode, else by priority
+/// ([`responsibility`]).
 #[inline(always)]
 fn share_of(layer: u32, mine: f32, theirs: &EntryExtra, params: &StepParams) -> f32 {
-    if theirs.avoid_mask & layer == 0 || theirs.priority == f32::INFINITY {
-        // The other does not avoid this agent, or is locked: all the avoidance is ours.
+    if theirs.avoid_mask & layer == 0 {
+        // The other does not avoid this agent: all the avoidance is ours.
         1.0
     } else if params.rvo2_compatible {
         0.5
@@ -615,6 +616,14 @@ pub struct StepBuffers {
     separation: SeparationScratch,
 }
 
+/// A locked agent's velocity: its preferred one, up to its max speed (rare, kept out of
+/// the per-agent loop's way).
+#[cold]
+#[inline(never)]
+fn locked_velocity(agents: &AgentColumns, i: usize) -> Vec2 {
+    agents.pref_velocity[i].clamp_length_max(agents.params[i].max_speed)
+}
+
 /// One whole step, the stages in order.
 pub fn step(
     agents: &mut AgentColumns,
@@ -648,8 +657,7 @@ pub fn step(
             //     locked agent takes its preferred velocity as it is (up to its max speed).
             let i = grid.agent_of_entry()[e] as usize;
             if agents.params[i].locked {
-                let p = &agents.params[i];
-                return (agents.pref_velocity[i].clamp_length_max(p.max_speed), clear);
+                return (locked_velocity(agents, i), clear);
             }
             let velocity = solve_agent(agents, obstacles, grid, params, e, scratch);
             // 2d. Keep off obstacles (Throng mode): reads that velocity and the obstacle

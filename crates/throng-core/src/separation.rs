@@ -402,10 +402,6 @@ impl Sweep<'_> {
         let entries = self.grid.entries();
         let extra = self.grid.extra();
         let (me, mine) = (&entries[e], extra[e]);
-        if mine.priority == f32::INFINITY {
-            // A locked agent is never pushed: held, its partners take the whole overlap.
-            return (Vec2::ZERO, true, 0.0);
-        }
         let p = me_mover.position;
         let reach = me.radius + self.widest;
         let (mut sum_push, mut count, mut worst) = (Vec2::ZERO, 0u32, 0.0f32);

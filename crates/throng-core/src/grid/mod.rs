@@ -460,14 +460,15 @@ impl Grid {
                     order: agents.seq[i],
                 };
                 extra[k] = EntryExtra {
-                    // A locked agent never yields: an infinite priority to its partners.
-                    priority: if agents.params[i].locked {
-                        f32::INFINITY
-                    } else {
-                        agents.params[i].priority
-                    },
+                    priority: agents.params[i].priority,
                     layer: agents.params[i].layer,
-                    avoid_mask: agents.params[i].avoid_mask,
+                    // A locked agent avoids nobody: its partners take all of the avoidance
+                    // (the half-planes, the separation), in both modes.
+                    avoid_mask: if agents.params[i].locked {
+                        0
+                    } else {
+                        agents.params[i].avoid_mask
+                    },
                 };
                 (xs[k], ys[k]) = (position.x, position.y);
                 (radii[k], orders[k]) = (entry.radius, entry.order);
