@@ -104,6 +104,19 @@ impl Line {
     }
 }
 
+/// Distance from `p` to the segment `a`–`b`, in double precision (m): for work outside
+/// the step (scene checks, robot planners) that wants more than `f32` gives.
+pub fn segment_distance_f64(p: glam::DVec2, a: glam::DVec2, b: glam::DVec2) -> f64 {
+    let ab = b - a;
+    let len_sq = ab.length_squared();
+    let t = if len_sq > 0.0 {
+        ((p - a).dot(ab) / len_sq).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + ab * t)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

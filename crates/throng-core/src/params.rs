@@ -218,94 +218,55 @@ impl fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
-/// `Ok` when `value` lies in `range` (so never for NaN).
-pub(crate) fn check(
-    field: &'static str,
-    value: f32,
-    range: RangeInclusive<f32>,
-    unit: &'static str,
-) -> Result<(), ParamError> {
-    if range.contains(&value) {
-        Ok(())
-    } else {
-        Err(ParamError {
-            field,
-            value,
-            min: *range.start(),
-            max: *range.end(),
-            unit,
-        })
-    }
-}
+/// A parameter type whose values are checked against an inclusive range and shown, in a
+/// [`ParamError`], as a number.
+trait Ranged: Copy + PartialOrd {
+    /// The value as a number for a message.
+    fn as_f32(self) -> f32;
 
-/// A parameter type whose values are checked against an inclusive range.
-trait Ranged: Copy {
     /// `Ok` when `self` lies in `range` (so never for NaN).
     fn check_range(
         self,
         field: &'static str,
         range: RangeInclusive<Self>,
         unit: &'static str,
-    ) -> Result<(), ParamError>;
-}
-
-impl Ranged for f32 {
-    fn check_range(
-        self,
-        field: &'static str,
-        range: RangeInclusive<f32>,
-        unit: &'static str,
-    ) -> Result<(), ParamError> {
-        check(field, self, range, unit)
-    }
-}
-
-impl Ranged for bool {
-    fn check_range(
-        self,
-        field: &'static str,
-        range: RangeInclusive<bool>,
-        _unit: &'static str,
     ) -> Result<(), ParamError> {
         if range.contains(&self) {
             Ok(())
         } else {
             Err(ParamError {
                 field,
-                value: self as u8 as f32,
-                min: *range.start() as u8 as f32,
-                max: *range.end() as u8 as f32,
-                unit: "",
-            })
-        }
-    }
-}
-
-impl Ranged for u32 {
-    fn check_range(
-        self,
-        field: &'static str,
-        range: RangeInclusive<u32>,
-        unit: &'static str,
-    ) -> Result<(), ParamError> {
-        if range.contains(&self) {
-            Ok(())
-        } else {
-            Err(ParamError {
-                field,
-                value: self as f32,
-                min: *range.start() as f32,
-                max: *range.end() as f32,
+                value: self.as_f32(),
+                min: range.start().as_f32(),
+                max: range.end().as_f32(),
                 unit,
             })
         }
     }
 }
 
+impl Ranged for f32 {
+    fn as_f32(self) -> f32 {
+        self
+    }
+}
+
+impl Ranged for u32 {
+    fn as_f32(self) -> f32 {
+        self as f32
+    }
+}
+
+impl Ranged for bool {
+    fn as_f32(self) -> f32 {
+        f32::from(u8::from(self))
+    }
+}
+
 /// Parameters of the step itself.
-#[derive(Clone, Copy, Debug, PartialEq)]
 ///
 /// Deserialised parameters are checked like constructed ones.
+#[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "UncheckedStepParams"))]
 pub struct StepParams {
@@ -399,8 +360,10 @@ impl StepParams {
 
     /// Checks every field against its permitted range ([`limits`]).
     pub fn validate(&self) -> Result<(), ParamError> {
-        check("time_step", self.time_step, limits::TIME_STEP, "s")?;
-        check("right_bias", self.right_bias, limits::RIGHT_BIAS, "")
+        self.time_step
+            .check_range("time_step", limits::TIME_STEP, "s")?;
+        self.right_bias
+            .check_range("right_bias", limits::RIGHT_BIAS, "")
     }
 }
 

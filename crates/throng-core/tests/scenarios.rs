@@ -402,22 +402,7 @@ fn the_right_hand_bias_never_pins_an_agent_sliding_along_a_wall() {
     // stands beside the block. A bias applied against the slide cancels it exactly where the
     // goal direction's slope equals the bias, and the agent stayed there for ever.
     let run = |rvo2: bool| {
-        let mut w = World::new(StepParams {
-            time_step: 0.05,
-            rvo2_compatible: rvo2,
-            ..StepParams::default()
-        })
-        .unwrap();
-        w.set_agent_defaults(AgentParams {
-            radius: 0.5,
-            max_speed: 1.729,
-            neighbor_dist: 10.0,
-            max_neighbors: 10,
-            time_horizon: 2.0,
-            time_horizon_obst: 2.0,
-            ..Default::default()
-        })
-        .unwrap();
+        let mut w = steersuite_world(rvo2, 1.729);
         w.add_obstacle(
             &[
                 Vec2::new(-1.5, -2.5),

@@ -261,11 +261,7 @@ impl FlowGrid {
     fn seeds(&self, goal: &Goal, out: &mut Vec<(usize, f32)>) {
         out.clear();
         if !matches!(goal, Goal::Point(_)) {
-            let (lo, hi) = match *goal {
-                Goal::Circle { center, radius } => (center - radius, center + radius),
-                Goal::Rect { min, max } => (min, max),
-                Goal::Point(_) => unreachable!(),
-            };
+            let (lo, hi) = goal.bounds();
             let (x0, y0) = self.cell_floor(lo);
             let (x1, y1) = self.cell_floor(hi);
             for iy in y0..=y1 {

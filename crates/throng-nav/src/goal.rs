@@ -40,6 +40,15 @@ impl Goal {
         }
     }
 
+    /// The goal's bounding box, (min, max) in m: a point's own, a region's.
+    pub fn bounds(&self) -> (Vec2, Vec2) {
+        match *self {
+            Goal::Point(p) => (p, p),
+            Goal::Circle { center, radius } => (center - radius, center + radius),
+            Goal::Rect { min, max } => (min, max),
+        }
+    }
+
     /// The point of the goal nearest to `p` (`p` itself when inside a region).
     pub fn nearest_point(&self, p: Vec2) -> Vec2 {
         match *self {

@@ -141,11 +141,7 @@ impl Guidance {
     /// dropped (and rebuilt when next needed).
     pub fn note_goals(&mut self, goals: &[Goal]) {
         for goal in goals {
-            let (lo, hi) = match *goal {
-                Goal::Point(p) => (p, p),
-                Goal::Circle { center, radius } => (center - radius, center + radius),
-                Goal::Rect { min, max } => (min, max),
-            };
+            let (lo, hi) = goal.bounds();
             if !(lo.is_finite() && hi.is_finite()) {
                 continue;
             }

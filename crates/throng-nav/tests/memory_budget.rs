@@ -2,25 +2,16 @@
 //! the roadmap instead, and say so), fields no longer used are dropped first, and a field
 //! dropped and rebuilt steers exactly as before.
 
+mod common;
+
 use throng_core::glam::Vec2;
-use throng_core::{AgentHandle, AgentParams, ObstacleKind, World};
+use throng_core::{AgentHandle, ObstacleKind, World};
 use throng_nav::{AgentPlan, Goal, NavConfig, NavEvents, Navigation, Navigator, OnArrival};
 
 /// A world of 0.5 m agents with a wall between x = 4 and 5 (y from -6 to 6), so that no
 /// agent on the left sees a goal on the right and every flow-field agent needs its field.
 fn walled_world() -> World {
-    let mut world = World::with_time_step(0.1).unwrap();
-    world
-        .set_agent_defaults(AgentParams {
-            radius: 0.5,
-            max_speed: 1.5,
-            neighbor_dist: 4.0,
-            max_neighbors: 10,
-            time_horizon: 2.0,
-            time_horizon_obst: 1.0,
-            ..Default::default()
-        })
-        .unwrap();
+    let mut world = common::pedestrian_world(0.5);
     let wall = [
         Vec2::new(4.0, -6.0),
         Vec2::new(5.0, -6.0),

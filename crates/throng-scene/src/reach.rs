@@ -20,7 +20,7 @@
 
 use std::collections::HashMap;
 use throng_core::glam::{DVec2, Vec2};
-use throng_core::ObstacleSet;
+use throng_core::{segment_distance_f64 as segment_distance, ObstacleSet};
 use throng_nav::Goal;
 
 /// Most cells of the raster (4 M). A scene larger than this many cells of half the smallest
@@ -326,18 +326,6 @@ fn capsule_row(a: DVec2, b: DVec2, band: f64, y: f64) -> Option<(f64, f64)> {
         hi = hi.max(a.x.max(b.x));
     }
     (lo <= hi).then_some((lo, hi))
-}
-
-/// Distance from `p` to the segment `a`–`b`, m.
-fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let len_sq = ab.length_squared();
-    let t = if len_sq > 0.0 {
-        ((p - a).dot(ab) / len_sq).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + ab * t)
 }
 
 #[cfg(test)]

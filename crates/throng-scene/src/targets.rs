@@ -282,22 +282,15 @@ fn extent(agents: &[AgentSpec], spawners: &[SpawnerSpec]) -> Option<(Vec2, Vec2)
     let point = |p: Vec2| (p, p);
     let boxes = agents
         .iter()
-        .flat_map(|a| std::iter::once(point(a.position)).chain(a.plan.goals.iter().map(goal_box)))
+        .flat_map(|a| {
+            std::iter::once(point(a.position)).chain(a.plan.goals.iter().map(Goal::bounds))
+        })
         .chain(spawners.iter().flat_map(|s| {
-            std::iter::once(goal_box(&s.region)).chain(s.plan.goals.iter().map(goal_box))
+            std::iter::once(s.region.bounds()).chain(s.plan.goals.iter().map(Goal::bounds))
         }));
     let (lo, hi) = boxes.fold(
         (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY)),
         |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
     );
     (lo.x <= hi.x && lo.y <= hi.y).then_some((lo, hi))
-}
-
-/// The box round `goal`, m.
-fn goal_box(goal: &Goal) -> (Vec2, Vec2) {
-    match *goal {
-        Goal::Point(p) => (p, p),
-        Goal::Circle { center, radius } => (center - radius, center + radius),
-        Goal::Rect { min, max } => (min, max),
-    }
 }

@@ -220,6 +220,87 @@ impl ObstacleSet {
     }
 }
 
+/// The obstacle nearest a point (see [`ObstacleSet::nearest_obstacle`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NearestObstacle {
+    /// The obstacle.
+    pub handle: ObstacleHandle,
+    /// Its index (insertion order, after any removals).
+    pub index: usize,
+    /// The nearest point of its outline, m.
+    pub point: Vec2,
+    /// The distance from the point asked about to `point`, m.
+    pub distance: f32,
+}
+
+impl ObstacleSet {
+    /// The obstacle whose outline passes nearest `p`, the nearest point of it and the
+    /// distance, through the edges' index (a search that widens fourfold until it finds an
+    /// edge within its reach, then, far beyond the world, every edge); `None` without
+    /// obstacles or for a point that is not finite. Of edges equally near, the lowest
+    /// vertex index wins. A point inside a solid is measured to the solid's outline.
+    pub fn nearest_obstacle(&self, p: Vec2) -> Option<NearestObstacle> {
+        let bvh = self.bvh.as_ref()?;
+        if self.vertices.is_empty() || !p.is_finite() {
+            return None;
+        }
+        let mut reach = 1.0f32;
+        loop {
+            let query = Aabb::new(p - Vec2::splat(reach), p + Vec2::splat(reach));
+            let mut best: Option<(f32, u32, Vec2)> = None;
+            for leaf in bvh.intersect_aabb(&query) {
+                let e = self.leaf_vertex(leaf);
+                let v = &self.vertices[e as usize];
+                let q = closest_on_segment(p, v.point, self.vertices[v.next as usize].point);
+                let d_sq = abs_sq(p - q);
+                if best.is_none_or(|(b, be, _)| d_sq < b || (d_sq == b && e < be)) {
+                    best = Some((d_sq, e, q));
+                }
+            }
+            // An edge within the box may still lose to one just outside its corners: only
+            // a distance within the box's inner circle is sure to be the nearest.
+            match best {
+                Some((d_sq, e, q)) if d_sq.sqrt() <= reach || reach >= 4e7 => {
+                    let index = self.vertices[e as usize].obstacle as usize;
+                    return Some(NearestObstacle {
+                        handle: self.handle_of(index),
+                        index,
+                        point: q,
+                        distance: d_sq.sqrt(),
+                    });
+                }
+                _ if reach >= 4e7 => break,
+                _ => reach *= 4.0,
+            }
+        }
+        // Farther than any box the search tried: every edge.
+        let (d_sq, e, q) = (0..self.vertices.len() as u32)
+            .map(|e| {
+                let v = &self.vertices[e as usize];
+                let q = closest_on_segment(p, v.point, self.vertices[v.next as usize].point);
+                (abs_sq(p - q), e, q)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))?;
+        let index = self.vertices[e as usize].obstacle as usize;
+        Some(NearestObstacle {
+            handle: self.handle_of(index),
+            index,
+            point: q,
+            distance: d_sq.sqrt(),
+        })
+    }
+}
+
+/// The point of segment `a`–`b` nearest `p`.
+fn closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
+    let ab = b - a;
+    let len_sq = abs_sq(ab);
+    if len_sq <= 0.0 {
+        return a;
+    }
+    a + ab * (dot(p - a, ab) / len_sq).clamp(0.0, 1.0)
+}
+
 #[cfg(test)]
 mod disc_contact_tests {
     use super::*;
@@ -345,85 +426,4 @@ mod disc_contact_tests {
             );
         }
     }
-}
-
-/// The obstacle nearest a point (see [`ObstacleSet::nearest_obstacle`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NearestObstacle {
-    /// The obstacle.
-    pub handle: ObstacleHandle,
-    /// Its index (insertion order, after any removals).
-    pub index: usize,
-    /// The nearest point of its outline, m.
-    pub point: Vec2,
-    /// The distance from the point asked about to `point`, m.
-    pub distance: f32,
-}
-
-impl ObstacleSet {
-    /// The obstacle whose outline passes nearest `p`, the nearest point of it and the
-    /// distance, through the edges' index (a search that widens fourfold until it finds an
-    /// edge within its reach, then, far beyond the world, every edge); `None` without
-    /// obstacles or for a point that is not finite. Of edges equally near, the lowest
-    /// vertex index wins. A point inside a solid is measured to the solid's outline.
-    pub fn nearest_obstacle(&self, p: Vec2) -> Option<NearestObstacle> {
-        let bvh = self.bvh.as_ref()?;
-        if self.vertices.is_empty() || !p.is_finite() {
-            return None;
-        }
-        let mut reach = 1.0f32;
-        loop {
-            let query = Aabb::new(p - Vec2::splat(reach), p + Vec2::splat(reach));
-            let mut best: Option<(f32, u32, Vec2)> = None;
-            for leaf in bvh.intersect_aabb(&query) {
-                let e = self.leaf_vertex(leaf);
-                let v = &self.vertices[e as usize];
-                let q = closest_on_segment(p, v.point, self.vertices[v.next as usize].point);
-                let d_sq = abs_sq(p - q);
-                if best.is_none_or(|(b, be, _)| d_sq < b || (d_sq == b && e < be)) {
-                    best = Some((d_sq, e, q));
-                }
-            }
-            // An edge within the box may still lose to one just outside its corners: only
-            // a distance within the box's inner circle is sure to be the nearest.
-            match best {
-                Some((d_sq, e, q)) if d_sq.sqrt() <= reach || reach >= 4e7 => {
-                    let index = self.vertices[e as usize].obstacle as usize;
-                    return Some(NearestObstacle {
-                        handle: self.handle_of(index),
-                        index,
-                        point: q,
-                        distance: d_sq.sqrt(),
-                    });
-                }
-                _ if reach >= 4e7 => break,
-                _ => reach *= 4.0,
-            }
-        }
-        // Farther than any box the search tried: every edge.
-        let (d_sq, e, q) = (0..self.vertices.len() as u32)
-            .map(|e| {
-                let v = &self.vertices[e as usize];
-                let q = closest_on_segment(p, v.point, self.vertices[v.next as usize].point);
-                (abs_sq(p - q), e, q)
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))?;
-        let index = self.vertices[e as usize].obstacle as usize;
-        Some(NearestObstacle {
-            handle: self.handle_of(index),
-            index,
-            point: q,
-            distance: d_sq.sqrt(),
-        })
-    }
-}
-
-/// The point of segment `a`–`b` nearest `p`.
-fn closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
-    let ab = b - a;
-    let len_sq = abs_sq(ab);
-    if len_sq <= 0.0 {
-        return a;
-    }
-    a + ab * (dot(p - a, ab) / len_sq).clamp(0.0, 1.0)
 }

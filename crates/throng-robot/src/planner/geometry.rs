@@ -193,17 +193,8 @@ pub fn time_to_collision(rel_pos: DVec2, rel_vel: DVec2, radius: f64) -> f64 {
     (b - disc.sqrt()) / a
 }
 
-/// Distance from `p` to the segment `a–b` (m).
-pub fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let len2 = ab.length_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + ab * t)
-}
+/// Distance from `p` to the segment `a–b` (m): core's.
+pub use throng_core::segment_distance_f64 as segment_distance;
 
 /// The distance between sectors `a` and `b` of a circular histogram of `n` sectors,
 /// counted the short way round.
