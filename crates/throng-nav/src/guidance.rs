@@ -7,6 +7,7 @@ use crate::config::NavConfig;
 use crate::flow_field::{FlowField, FlowGrid};
 use crate::goal::Goal;
 use crate::roadmap::{Roadmap, RoadmapField, WaypointQuery};
+use std::cmp::Reverse;
 use std::collections::BTreeMap;
 use throng_core::glam::Vec2;
 use throng_core::ObstacleSet;
@@ -210,7 +211,7 @@ impl Guidance {
         config: &NavConfig,
         query: &AgentQuery,
         avoid: Option<u32>,
-        scratch: &mut Vec<(f32, u32)>,
+        scratch: &mut Vec<Reverse<u64>>,
     ) -> Option<Steer> {
         let AgentQuery {
             class,

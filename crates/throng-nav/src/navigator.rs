@@ -18,6 +18,7 @@ use crate::config::NavConfig;
 use crate::goal::{direct_velocity, Goal, Navigation, OnArrival};
 use crate::guidance::{AgentQuery, Guidance, Heading, OverBudget, Steer};
 use crate::stall::StallTracker;
+use std::cmp::Reverse;
 use throng_core::glam::Vec2;
 use throng_core::normalize;
 use throng_core::{AgentHandle, AgentMap, World};
@@ -145,7 +146,7 @@ pub struct Navigator {
     /// Agents switched from flow fields to the roadmap by the memory budget.
     over_budget_total: usize,
     /// Working memory of the roadmap's waypoint choice.
-    scratch: Vec<(f32, u32)>,
+    scratch: Vec<Reverse<u64>>,
 }
 
 impl Navigator {
@@ -406,7 +407,7 @@ impl PlanState {
         config: &NavConfig,
         query: &AgentQuery,
         now: f64,
-        scratch: &mut Vec<(f32, u32)>,
+        scratch: &mut Vec<Reverse<u64>>,
     ) -> Result<Option<Steer>, OverBudget> {
         let detouring = now < self.detour_until;
         Ok(match self.plan.navigation {

@@ -253,7 +253,7 @@ impl Roadmap {
         field: &RoadmapField,
         obstacles: &ObstacleSet,
         query: WaypointQuery,
-        scratch: &mut Vec<(f32, u32)>,
+        scratch: &mut Vec<Reverse<u64>>,
     ) -> Option<Waypoint> {
         let WaypointQuery {
             from: p,
@@ -268,22 +268,6 @@ impl Roadmap {
                 remaining: p.distance(target),
             });
         }
-        scratch.clear();
-        for (i, (&node, &d)) in self.nodes.iter().zip(&field.dist).enumerate() {
-            if d.is_finite() && avoid != Some(i as u32) {
-                scratch.push((p.distance(node) + d, i as u32));
-            }
-        }
-        // Candidates are tried cheapest first and the first visible one wins, which is
-        // nearly always among the cheapest few: order those first (linear time), and the
-        // rest only if they are all hidden.
-        let order = |a: &(f32, u32), b: &(f32, u32)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
-        let head = scratch.len().min(8);
-        if head < scratch.len() {
-            scratch.select_nth_unstable_by(head, order);
-        }
-        scratch[..head].sort_unstable_by(order);
-        let mut sorted = head;
         for c in [clearance, 0.0] {
             if c != clearance && obstacles.segment_clear(p, target, c) {
                 return Some(Waypoint {
@@ -292,40 +276,71 @@ impl Roadmap {
                     remaining: p.distance(target),
                 });
             }
-            let mut k = 0;
-            while k < scratch.len() {
-                if k == sorted {
-                    scratch[sorted..].sort_unstable_by(order);
-                    sorted = scratch.len();
+            // Candidates are tried cheapest first (ties by node index) and the first visible
+            // one wins: a binary heap, built in linear time, yields them in that order
+            // without sorting the ones never reached.
+            let mut heap =
+                BinaryHeap::from(self.candidates(field, p, avoid, std::mem::take(scratch)));
+            let mut found = None;
+            while let Some(Reverse(key)) = heap.pop() {
+                // Costs are finite and not negative, so their bits order like the numbers.
+                let (cost, i) = (f32::from_bits((key >> 32) as u32), key as u32);
+                if obstacles.segment_clear(p, self.nodes[i as usize], c) {
+                    found = Some(self.waypoint_at(field, p, i, cost));
+                    break;
                 }
-                let (cost, i) = scratch[k];
-                k += 1;
-                let node = self.nodes[i as usize];
-                if !obstacles.segment_clear(p, node, c) {
-                    continue;
-                }
-                if p.distance_squared(node) > 1e-6 {
-                    return Some(Waypoint {
-                        point: node,
-                        node: Some(i),
-                        remaining: cost,
-                    });
-                }
-                // Standing on the node: head for the next hop.
-                let hop = field.next[i as usize];
-                let point = if hop == TO_GOAL {
-                    field.goal
-                } else {
-                    self.nodes[hop as usize]
-                };
-                return Some(Waypoint {
-                    point,
-                    node: (hop != TO_GOAL).then_some(hop),
-                    remaining: cost,
-                });
+            }
+            *scratch = heap.into_vec();
+            if found.is_some() {
+                return found;
             }
         }
         None
+    }
+}
+
+impl Roadmap {
+    /// Every node with a path to `field`'s goal but `avoid`, as keys ordered by the cost of
+    /// the path from `p` through it (m) and then by node index, in `keys` (emptied first).
+    fn candidates(
+        &self,
+        field: &RoadmapField,
+        p: Vec2,
+        avoid: Option<u32>,
+        mut keys: Vec<Reverse<u64>>,
+    ) -> Vec<Reverse<u64>> {
+        keys.clear();
+        for (i, (&node, &d)) in self.nodes.iter().zip(&field.dist).enumerate() {
+            if d.is_finite() && avoid != Some(i as u32) {
+                let cost = p.distance(node) + d;
+                keys.push(Reverse((u64::from(cost.to_bits()) << 32) | i as u64));
+            }
+        }
+        keys
+    }
+
+    /// The waypoint of an agent at `p` that sees node `i`, whose path through it costs
+    /// `cost` (m): the node, or its next hop when the agent stands on it.
+    fn waypoint_at(&self, field: &RoadmapField, p: Vec2, i: u32, cost: f32) -> Waypoint {
+        let node = self.nodes[i as usize];
+        if p.distance_squared(node) > 1e-6 {
+            return Waypoint {
+                point: node,
+                node: Some(i),
+                remaining: cost,
+            };
+        }
+        let hop = field.next[i as usize];
+        let point = if hop == TO_GOAL {
+            field.goal
+        } else {
+            self.nodes[hop as usize]
+        };
+        Waypoint {
+            point,
+            node: (hop != TO_GOAL).then_some(hop),
+            remaining: cost,
+        }
     }
 }
 
