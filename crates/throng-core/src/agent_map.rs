@@ -1,6 +1,7 @@
 //! [`AgentMap`]: data of any type kept beside a world's agents, keyed by their handles.
 
 use crate::handle::AgentHandle;
+use rayon::prelude::*;
 
 /// A side table: one value per agent, keyed by [`AgentHandle`], in O(1) (a vector indexed
 /// by the handle's index, which checks the generation). A stale handle, or one whose slot
@@ -121,6 +122,18 @@ impl<T> AgentMap<T> {
     /// Every (handle, value), by handle index, mutably.
     pub fn iter_mut(&mut self) -> impl Iterator<Item = (AgentHandle, &mut T)> + '_ {
         self.slots.iter_mut().enumerate().filter_map(|(i, s)| {
+            s.as_mut()
+                .map(|(g, v)| (AgentHandle::from_raw_parts(i as u32, *g), v))
+        })
+    }
+
+    /// Every (handle, value), mutably, as a parallel iterator (rayon): each value is
+    /// visited once, on whatever thread, so what is done to one must not depend on another.
+    pub fn par_iter_mut(&mut self) -> impl ParallelIterator<Item = (AgentHandle, &mut T)> + '_
+    where
+        T: Send,
+    {
+        self.slots.par_iter_mut().enumerate().filter_map(|(i, s)| {
             s.as_mut()
                 .map(|(g, v)| (AgentHandle::from_raw_parts(i as u32, *g), v))
         })

@@ -9,6 +9,7 @@ use crate::goal::Goal;
 use crate::roadmap::{Roadmap, RoadmapField, WaypointQuery};
 use std::cmp::Reverse;
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicU64, Ordering};
 use throng_core::glam::Vec2;
 use throng_core::ObstacleSet;
 use throng_core::World;
@@ -58,11 +59,52 @@ pub(crate) struct Steer {
     pub node: Option<u32>,
 }
 
-/// A cached field and the navigator update that last used it.
-#[derive(Clone, Debug)]
+/// A cached field and the navigator update that last used it. Agents read fields in
+/// parallel, so the use is marked atomically; every agent of an update writes the same
+/// value, so the mark does not depend on their order.
+#[derive(Debug)]
 struct Cached<T> {
     field: T,
-    last_used: u64,
+    last_used: AtomicU64,
+}
+
+impl<T> Cached<T> {
+    fn new(field: T, tick: u64) -> Self {
+        Cached {
+            field,
+            last_used: AtomicU64::new(tick),
+        }
+    }
+
+    /// The field, marked as used in update `tick`.
+    fn used(&self, tick: u64) -> &T {
+        self.last_used.store(tick, Ordering::Relaxed);
+        &self.field
+    }
+
+    fn last_used(&self) -> u64 {
+        self.last_used.load(Ordering::Relaxed)
+    }
+}
+
+impl<T: Clone> Clone for Cached<T> {
+    fn clone(&self) -> Self {
+        Cached::new(self.field.clone(), self.last_used())
+    }
+}
+
+/// Guidance an agent needs that is not built yet: the caller builds it
+/// ([`Guidance::build`]) and asks again.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Missing {
+    /// The roadmap of a radius class (inflated by `radius`, m).
+    Roadmap { class: u32, radius: f32 },
+    /// The shortest paths to `target` (m) over the roadmap of `class`.
+    RoadmapField { class: u32, target: Vec2 },
+    /// The flow grid of a radius class (inflated by `radius`, m).
+    FlowGrid { class: u32, radius: f32 },
+    /// The flow field to `goal` over the grid of `class`.
+    FlowField { class: u32, goal: Goal },
 }
 
 #[derive(Clone, Debug)]
@@ -176,11 +218,11 @@ impl Guidance {
             let roadmap = self
                 .roadmaps
                 .iter()
-                .flat_map(|(&c, e)| e.fields.iter().map(move |(&k, f)| (f.last_used, 0, c, k)));
+                .flat_map(|(&c, e)| e.fields.iter().map(move |(&k, f)| (f.last_used(), 0, c, k)));
             let flow = self
                 .flows
                 .iter()
-                .flat_map(|(&c, e)| e.fields.iter().map(move |(&k, f)| (f.last_used, 1, c, k)));
+                .flat_map(|(&c, e)| e.fields.iter().map(move |(&k, f)| (f.last_used(), 1, c, k)));
             let Some((used, kind, class, key)) = roadmap.chain(flow).min() else {
                 return false;
             };
@@ -203,16 +245,86 @@ impl Guidance {
         true
     }
 
-    /// Roadmap guidance for the agent of `query`; `avoid` is a roadmap node it must not
-    /// steer at (a stalled agent's re-plan).
-    pub fn roadmap(
+    /// Builds what `missing` names, unless it is there already. A flow field that does
+    /// not fit in the memory budget, even after dropping every field not used in this
+    /// update, is not built: [`OverBudget`]. Roadmap fields are small (8 bytes a node) and
+    /// the fallback of flow fields that do not fit: one needed now is built even if nothing
+    /// can be dropped for it.
+    pub fn build(
         &mut self,
+        world: &World,
+        config: &NavConfig,
+        missing: Missing,
+    ) -> Result<(), OverBudget> {
+        let obstacles = world.obstacles();
+        let tick = self.tick;
+        match missing {
+            Missing::Roadmap { class, radius } => {
+                if !self.roadmaps.contains_key(&class) {
+                    let map = Roadmap::build(obstacles, radius, config.roadmap.margin);
+                    self.grow(map.bytes());
+                    let fields = BTreeMap::new();
+                    self.roadmaps.insert(class, RoadmapEntry { map, fields });
+                }
+            }
+            Missing::RoadmapField { class, target } => {
+                let key = GoalKey::of(&Goal::Point(target));
+                let Some(entry) = self.roadmaps.get(&class) else {
+                    return Ok(());
+                };
+                if !entry.fields.contains_key(&key) {
+                    let field = entry.map.field(obstacles, target);
+                    self.make_room(field.bytes(), config.memory_budget);
+                    self.grow(field.bytes());
+                    if let Some(entry) = self.roadmaps.get_mut(&class) {
+                        entry.fields.insert(key, Cached::new(field, tick));
+                    }
+                }
+            }
+            Missing::FlowGrid { class, radius } => {
+                if !self.flows.contains_key(&class) {
+                    let (lo, hi) = world_extent(world, self.goal_bounds);
+                    let pad = Vec2::splat(config.flow_field.margin.max(0.0) + radius);
+                    let (lo, hi) = (lo - pad, hi + pad);
+                    let cell = config.flow_field.cell_for(radius, hi - lo);
+                    let grid = FlowGrid::new(obstacles, lo, hi, cell, radius);
+                    self.grow(grid.bytes());
+                    let fields = BTreeMap::new();
+                    self.flows.insert(class, FlowEntry { grid, fields });
+                }
+            }
+            Missing::FlowField { class, goal } => {
+                let key = GoalKey::of(&goal);
+                let Some(entry) = self.flows.get(&class) else {
+                    return Ok(());
+                };
+                if !entry.fields.contains_key(&key) {
+                    let need = entry.grid.field_bytes();
+                    if !self.make_room(need, config.memory_budget) {
+                        return Err(OverBudget);
+                    }
+                    self.grow(need);
+                    if let Some(entry) = self.flows.get_mut(&class) {
+                        let field = FlowField::new(&entry.grid, &goal);
+                        entry.fields.insert(key, Cached::new(field, tick));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Roadmap guidance for the agent of `query`; `avoid` is a roadmap node it must not
+    /// steer at (a stalled agent's re-plan). [`Missing`] when its roadmap or field is not
+    /// built yet.
+    pub fn roadmap(
+        &self,
         obstacles: &ObstacleSet,
         config: &NavConfig,
         query: &AgentQuery,
         avoid: Option<u32>,
         scratch: &mut Vec<Reverse<u64>>,
-    ) -> Option<Steer> {
+    ) -> Result<Option<Steer>, Missing> {
         let AgentQuery {
             class,
             radius,
@@ -220,31 +332,16 @@ impl Guidance {
             position: p,
         } = *query;
         let goal = &goal;
-        if !self.roadmaps.contains_key(&class) {
-            let map = Roadmap::build(obstacles, radius, config.roadmap.margin);
-            self.grow(map.bytes());
-            let fields = BTreeMap::new();
-            self.roadmaps.insert(class, RoadmapEntry { map, fields });
-        }
+        let Some(entry) = self.roadmaps.get(&class) else {
+            return Err(Missing::Roadmap { class, radius });
+        };
         let target = goal.target();
         let key = GoalKey::of(&Goal::Point(target));
-        let tick = self.tick;
-        let nodes = self.roadmaps.get(&class)?.map.nodes().len();
-        if !self.roadmaps.get(&class)?.fields.contains_key(&key) {
-            // Roadmap fields are small (8 bytes a node) and the fallback of flow fields that
-            // do not fit: one needed now is built even if nothing can be dropped for it.
-            let need = RoadmapField::bytes_for(nodes);
-            self.make_room(need, config.memory_budget);
-            self.grow(need);
-        }
-        let entry = self.roadmaps.get_mut(&class)?;
+        let Some(cached) = entry.fields.get(&key) else {
+            return Err(Missing::RoadmapField { class, target });
+        };
+        let field = cached.used(self.tick);
         let map = &entry.map;
-        let cached = entry.fields.entry(key).or_insert_with(|| Cached {
-            field: map.field(obstacles, target),
-            last_used: tick,
-        });
-        cached.last_used = tick;
-        let field = &cached.field;
         let aim = steer_point(goal, p);
         let clearance = config.sight_clearance * radius;
         let query = WaypointQuery {
@@ -253,83 +350,60 @@ impl Guidance {
             clearance,
             avoid,
         };
-        let wp = map.waypoint(field, obstacles, query, scratch)?;
-        Some(Steer {
+        let Some(wp) = map.waypoint(field, obstacles, query, scratch) else {
+            return Ok(None);
+        };
+        Ok(Some(Steer {
             heading: match wp.node {
                 None if wp.point == aim => goal_heading(goal, aim),
                 _ => Heading::Toward(wp.point),
             },
             remaining: wp.remaining,
             node: wp.node,
-        })
+        }))
     }
 
     /// Flow-field guidance for the agent of `query`; `detour` follows the best nearby cell
     /// instead of the interpolated field (a stalled agent's re-plan). `None` off the grid or
-    /// when the goal cannot be reached from the agent's position; [`OverBudget`] when its
-    /// field is not cached and does not fit in the memory budget.
+    /// when the goal cannot be reached from the agent's position; [`Missing`] when its grid
+    /// or field is not built yet.
     pub fn flow(
-        &mut self,
+        &self,
         world: &World,
         config: &NavConfig,
         query: &AgentQuery,
         detour: bool,
-    ) -> Result<Option<Steer>, OverBudget> {
+    ) -> Result<Option<Steer>, Missing> {
         let AgentQuery {
             class,
             radius,
             goal,
             position: p,
         } = *query;
-        let goal = &goal;
         let obstacles = world.obstacles();
-        let aim = steer_point(goal, p);
+        let aim = steer_point(&goal, p);
         let clearance = config.sight_clearance * radius;
         if obstacles.segment_clear(p, aim, clearance) {
             return Ok(Some(Steer {
-                heading: goal_heading(goal, aim),
+                heading: goal_heading(&goal, aim),
                 remaining: p.distance(aim),
                 node: None,
             }));
         }
-        if !self.flows.contains_key(&class) {
-            let (lo, hi) = world_extent(world, self.goal_bounds);
-            let pad = Vec2::splat(config.flow_field.margin.max(0.0) + radius);
-            let (lo, hi) = (lo - pad, hi + pad);
-            let cell = config.flow_field.cell_for(radius, hi - lo);
-            let grid = FlowGrid::new(obstacles, lo, hi, cell, radius);
-            self.grow(grid.bytes());
-            let fields = BTreeMap::new();
-            self.flows.insert(class, FlowEntry { grid, fields });
-        }
-        let key = GoalKey::of(goal);
-        let tick = self.tick;
         let Some(entry) = self.flows.get(&class) else {
-            return Ok(None);
+            return Err(Missing::FlowGrid { class, radius });
         };
         if !entry.grid.contains(p) {
             return Ok(None);
         }
-        if !entry.fields.contains_key(&key) {
-            let need = entry.grid.field_bytes();
-            if !self.make_room(need, config.memory_budget) {
-                return Err(OverBudget);
-            }
-            self.grow(need);
-        }
-        let Some(entry) = self.flows.get_mut(&class) else {
-            return Ok(None);
+        let Some(cached) = entry.fields.get(&GoalKey::of(&goal)) else {
+            return Err(Missing::FlowField { class, goal });
         };
+        let field = cached.used(self.tick);
         let grid = &entry.grid;
-        let cached = entry.fields.entry(key).or_insert_with(|| Cached {
-            field: FlowField::new(grid, goal),
-            last_used: tick,
-        });
-        cached.last_used = tick;
-        let field = &cached.field;
         let sample = if detour { None } else { field.sample(grid, p) };
         Ok(match sample {
-            Some(s) if s.direction != throng_core::glam::Vec2::ZERO => Some(Steer {
+            Some(s) if s.direction != Vec2::ZERO => Some(Steer {
                 heading: Heading::Along(s.direction),
                 remaining: s.distance,
                 node: None,

@@ -16,7 +16,8 @@
 
 use crate::config::NavConfig;
 use crate::goal::{direct_velocity, Goal, Navigation, OnArrival};
-use crate::guidance::{AgentQuery, Guidance, Heading, OverBudget, Steer};
+use crate::guidance::{AgentQuery, Guidance, Heading, Missing, OverBudget, Steer};
+use rayon::prelude::*;
 use crate::stall::StallTracker;
 use std::cmp::Reverse;
 use throng_core::glam::Vec2;
@@ -72,6 +73,24 @@ struct PlanState {
     direct_detour: bool,
     /// The point the agent walked at in the last update, if it walked at a point.
     waypoint: Option<Vec2>,
+    /// Who the agent is in this update (none when it stands still or has left).
+    query: Option<AgentQuery>,
+    /// Its radius in this update, m.
+    radius: f32,
+    /// What this update decided for it.
+    outcome: Outcome,
+}
+
+/// What an update decided for one agent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Outcome {
+    /// Nothing yet: its steering is still to be found.
+    Pending,
+    /// It waits for guidance that is being built.
+    Needs(Missing),
+    /// It walks with this preferred velocity (m/s); `stalled` if it was found stalled now,
+    /// `first` if for the first time ever.
+    Walk { v: Vec2, stalled: bool, first: bool },
 }
 
 impl PlanState {
@@ -86,6 +105,9 @@ impl PlanState {
             avoid: None,
             direct_detour: false,
             waypoint: None,
+            query: None,
+            radius: 0.0,
+            outcome: Outcome::Pending,
         }
     }
 
@@ -145,8 +167,6 @@ pub struct Navigator {
     stalled_total: usize,
     /// Agents switched from flow fields to the roadmap by the memory budget.
     over_budget_total: usize,
-    /// Working memory of the roadmap's waypoint choice.
-    scratch: Vec<Reverse<u64>>,
 }
 
 impl Navigator {
@@ -259,6 +279,10 @@ impl Navigator {
     /// Roadmaps and flow fields are built from `world.obstacles()` the first time an agent
     /// needs them, and rebuilt if the obstacles have changed since (added, removed or
     /// moved: see [`ObstacleSet::revision`](throng_core::ObstacleSet::revision)).
+    ///
+    /// Agents are steered in parallel (rayon), each from its own state and the shared
+    /// guidance alone; arrivals, builds and events go in handle order. Results do not
+    /// depend on the number of threads.
     pub fn update(&mut self, world: &mut World, events: &mut NavEvents) {
         events.step = world.steps();
         self.guidance.sync(world.obstacles());
@@ -270,81 +294,88 @@ impl Navigator {
             guidance,
             stalled_total,
             over_budget_total,
-            scratch,
             gone,
             ..
         } = self;
+        // 1. Arrivals, in handle order.
         gone.clear();
         for (handle, state) in states.iter_mut() {
+            state.query = None;
+            state.outcome = Outcome::Pending;
+            state.waypoint = None;
             let Ok(position) = world.position(handle) else {
                 // Removed behind our back: forget the plan.
                 gone.push(handle);
                 continue;
             };
-            state.waypoint = None;
             match state.arrive(handle, position, events) {
-                Arrival::Nowhere => {
-                    let _ = world.set_pref_velocity(handle, Vec2::ZERO);
-                    continue;
-                }
+                Arrival::Nowhere => {}
                 Arrival::Left => {
                     let _ = world.remove_agent(handle);
                     events.removed.push(handle);
                     gone.push(handle);
-                    continue;
                 }
-                Arrival::Going => {}
+                Arrival::Going => {
+                    let radius = world.agent_params(handle).map_or(0.0, |p| p.radius);
+                    let (class, class_radius) = config.radius_class(radius);
+                    state.radius = radius;
+                    state.query = Some(AgentQuery {
+                        class,
+                        radius: class_radius,
+                        goal: state.plan.goals[state.current],
+                        position,
+                    });
+                }
             }
-            let radius = world.agent_params(handle).map_or(0.0, |p| p.radius);
-            let (class, class_radius) = config.radius_class(radius);
-            let query = AgentQuery {
-                class,
-                radius: class_radius,
-                goal: state.plan.goals[state.current],
-                position,
-            };
-            let steer = match state.steer(guidance, world, &config, &query, now, scratch) {
-                Ok(steer) => steer,
-                Err(OverBudget) => {
+        }
+        for &handle in gone.iter() {
+            states.remove(handle);
+        }
+        // 2. Steering, in parallel; guidance that is missing is built in handle order, and
+        // the agents that waited for it steer again, until none waits.
+        loop {
+            let shared = &*guidance;
+            let frozen = &*world;
+            states
+                .par_iter_mut()
+                .for_each_init(Vec::new, |scratch, (_, state)| {
+                    if state.query.is_some() && !matches!(state.outcome, Outcome::Walk { .. }) {
+                        state.outcome = state.walk(shared, frozen, &config, now, scratch);
+                    }
+                });
+            let mut waiting = false;
+            for (handle, state) in states.iter_mut() {
+                let Outcome::Needs(missing) = state.outcome else {
+                    continue;
+                };
+                waiting = true;
+                state.outcome = Outcome::Pending;
+                if guidance.build(world, &config, missing) == Err(OverBudget) {
                     events.over_budget.push(handle);
                     *over_budget_total += 1;
                     state.plan.navigation = Navigation::Roadmap;
                     state.new_goal();
-                    guidance.roadmap(world.obstacles(), &config, &query, None, scratch)
                 }
-            };
-            let goal = query.goal;
-            let speed = state.plan.pref_speed;
-            let straight = position.distance(goal.nearest_point(position));
-            // Direct navigation (and any guidance that finds nothing) is RVO2's examples',
-            // bit for bit.
-            let (v, remaining) = match steer {
-                None => (direct_velocity(position, goal.target(), speed), straight),
-                Some(Steer {
-                    heading, remaining, ..
-                }) => (heading_velocity(heading, position, speed), remaining),
-            };
-            state.waypoint = match steer.map(|s| s.heading) {
-                None => Some(goal.target()),
-                Some(Heading::Goal(q) | Heading::Toward(q)) => Some(q),
-                Some(Heading::Along(_)) => None,
-            };
-            let far = straight > config.stall.far_factor * state.plan.goal_radius.max(radius);
-            if state
-                .stall
-                .observe(&config.stall, now, remaining, far, speed)
-            {
-                events.stalled.push(handle);
-                if !state.ever_stalled {
-                    state.ever_stalled = true;
-                    *stalled_total += 1;
-                }
-                state.replan(&config, now, steer);
             }
-            let _ = world.set_pref_velocity(handle, v);
+            if !waiting {
+                break;
+            }
         }
-        for &handle in gone.iter() {
-            states.remove(handle);
+        // 3. Preferred velocities and stalls, in handle order.
+        for (handle, state) in states.iter_mut() {
+            let v = match state.outcome {
+                Outcome::Walk { v, stalled, first } => {
+                    if stalled {
+                        events.stalled.push(handle);
+                    }
+                    if first {
+                        *stalled_total += 1;
+                    }
+                    v
+                }
+                Outcome::Pending | Outcome::Needs(_) => Vec2::ZERO,
+            };
+            let _ = world.set_pref_velocity(handle, v);
         }
     }
 }
@@ -398,21 +429,67 @@ impl PlanState {
         Arrival::Going
     }
 
+    /// The agent's preferred velocity in this update, its waypoint and its stall check;
+    /// [`Outcome::Needs`] (with nothing changed) when its guidance is not built yet.
+    fn walk(
+        &mut self,
+        guidance: &Guidance,
+        world: &World,
+        config: &NavConfig,
+        now: f64,
+        scratch: &mut Vec<Reverse<u64>>,
+    ) -> Outcome {
+        let Some(query) = self.query else {
+            return Outcome::Pending;
+        };
+        let steer = match self.steer(guidance, world, config, &query, now, scratch) {
+            Ok(steer) => steer,
+            Err(missing) => return Outcome::Needs(missing),
+        };
+        let AgentQuery { goal, position, .. } = query;
+        let speed = self.plan.pref_speed;
+        let straight = position.distance(goal.nearest_point(position));
+        // Direct navigation (and any guidance that finds nothing) is RVO2's examples',
+        // bit for bit.
+        let (v, remaining) = match steer {
+            None => (direct_velocity(position, goal.target(), speed), straight),
+            Some(Steer {
+                heading, remaining, ..
+            }) => (heading_velocity(heading, position, speed), remaining),
+        };
+        self.waypoint = match steer.map(|s| s.heading) {
+            None => Some(goal.target()),
+            Some(Heading::Goal(q) | Heading::Toward(q)) => Some(q),
+            Some(Heading::Along(_)) => None,
+        };
+        let radius = self.radius;
+        let far = straight > config.stall.far_factor * self.plan.goal_radius.max(radius);
+        let stalled = self
+            .stall
+            .observe(&config.stall, now, remaining, far, speed);
+        let first = stalled && !self.ever_stalled;
+        if stalled {
+            self.ever_stalled = true;
+            self.replan(config, now, steer);
+        }
+        Outcome::Walk { v, stalled, first }
+    }
+
     /// Where the agent's guidance steers it, if anywhere but straight at the goal;
-    /// [`OverBudget`] if its flow field does not fit in the memory budget.
+    /// [`Missing`] (with nothing changed) when that guidance is not built yet.
     fn steer(
         &mut self,
-        guidance: &mut Guidance,
+        guidance: &Guidance,
         world: &World,
         config: &NavConfig,
         query: &AgentQuery,
         now: f64,
         scratch: &mut Vec<Reverse<u64>>,
-    ) -> Result<Option<Steer>, OverBudget> {
+    ) -> Result<Option<Steer>, Missing> {
         let detouring = now < self.detour_until;
         Ok(match self.plan.navigation {
             Navigation::Direct if self.direct_detour => {
-                let s = guidance.roadmap(world.obstacles(), config, query, None, scratch);
+                let s = guidance.roadmap(world.obstacles(), config, query, None, scratch)?;
                 // The detour ends when the goal is in sight (or no roadmap helps).
                 if s.is_none_or(|s| s.node.is_none()) {
                     self.direct_detour = false;
@@ -423,7 +500,7 @@ impl PlanState {
             Navigation::Direct => None,
             Navigation::Roadmap => {
                 let avoid = if detouring { self.avoid } else { None };
-                guidance.roadmap(world.obstacles(), config, query, avoid, scratch)
+                guidance.roadmap(world.obstacles(), config, query, avoid, scratch)?
             }
             Navigation::FlowField => guidance.flow(world, config, query, detouring)?,
         })
