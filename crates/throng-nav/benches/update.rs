@@ -2,12 +2,14 @@
 //! agents, with roadmap guidance round 12 × 12 buildings (8 m squares, 6 m streets, 576
 //! roadmap corners), agents walking between 16 street corners. Both run on the default
 //! thread pool (every core), after a warm-up that builds the guidance and spreads the
-//! agents along their routes.
+//! agents along their routes. The update is timed in frames that step the world between
+//! updates, so that agents move, and look again for their best roadmap node (every 1 to 2
+//! s by default), as in a real run.
 //!
 //! `cargo bench -p throng-nav --bench update`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use throng_core::glam::Vec2;
 use throng_core::{AgentParams, ObstacleKind, StepParams, World};
 use throng_nav::{AgentPlan, Goal, NavEvents, Navigation, Navigator, OnArrival};
@@ -87,8 +89,10 @@ fn city(n: usize) -> (World, Navigator) {
         let Ok(agent) = world.add_agent(p) else {
             continue;
         };
-        let a = goals[(rng.next() * 16.0) as usize % 16];
-        let b = goals[(rng.next() * 16.0) as usize % 16];
+        // Two different crossings.
+        let i = (rng.next() * 16.0) as usize % 16;
+        let j = (i + 1 + (rng.next() * 15.0) as usize % 15) % 16;
+        let (a, b) = (goals[i], goals[j]);
         nav.set_plan(
             agent,
             AgentPlan {
@@ -123,12 +127,21 @@ fn bench_update(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("world_step", n), |b| {
             b.iter(|| stepped.step())
         });
+        // Frames as a game runs them, update then step; only the update is timed, so that
+        // agents move and time passes between updates as in a real run.
         let (mut updated, mut nav) = (world, nav);
         let mut events = NavEvents::default();
         group.bench_function(BenchmarkId::new("navigator_update", n), |b| {
-            b.iter(|| {
-                events.clear();
-                nav.update(&mut updated, &mut events)
+            b.iter_custom(|iters| {
+                let mut spent = Duration::ZERO;
+                for _ in 0..iters {
+                    events.clear();
+                    let start = Instant::now();
+                    nav.update(&mut updated, &mut events);
+                    spent += start.elapsed();
+                    updated.step();
+                }
+                spent
             })
         });
     }

@@ -6,8 +6,7 @@
 use crate::config::NavConfig;
 use crate::flow_field::{FlowField, FlowGrid};
 use crate::goal::Goal;
-use crate::roadmap::{Roadmap, RoadmapField, WaypointQuery};
-use std::cmp::Reverse;
+use crate::roadmap::{Followed, Roadmap, RoadmapField, Sight, WaypointQuery, WaypointScratch};
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use throng_core::glam::Vec2;
@@ -51,12 +50,28 @@ pub(crate) struct AgentQuery {
     pub position: Vec2,
 }
 
+/// How an agent asks for roadmap guidance.
+pub(crate) struct Route<'a> {
+    /// A roadmap node it must not steer at (a stalled agent's re-plan).
+    pub avoid: Option<u32>,
+    /// Its sight of the node it steered at before, if any, updated as it follows its path.
+    pub follow: Option<&'a mut Sight>,
+    /// Whether it looks at every node now instead of following its path (see
+    /// [`RoadmapConfig::replan_interval`](crate::RoadmapConfig::replan_interval)).
+    pub look: bool,
+}
+
 /// A heading, the remaining path length (m), and the roadmap node steered at.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Steer {
     pub heading: Heading,
     pub remaining: f32,
     pub node: Option<u32>,
+    /// Whether the roadmap node was chosen by looking at every candidate (not by following
+    /// the path from the last one).
+    pub looked: bool,
+    /// Whether the node is seen only in plain line of sight, not with the clearance.
+    pub plain: bool,
 }
 
 /// A cached field and the navigator update that last used it. Agents read fields in
@@ -135,6 +150,9 @@ pub(crate) struct OverBudget;
 pub(crate) struct Guidance {
     /// The obstacles' revision when the caches were built.
     seen: u64,
+    /// How many times the caches were dropped: roadmap node numbers from an earlier epoch
+    /// mean nothing.
+    epoch: u64,
     roadmaps: BTreeMap<u32, RoadmapEntry>,
     flows: BTreeMap<u32, FlowEntry>,
     /// Bounding box of every goal ever planned, m.
@@ -150,9 +168,16 @@ pub(crate) struct Guidance {
 impl Guidance {
     /// Drops everything but the goal bounds and the figures.
     pub fn clear(&mut self) {
+        self.epoch += 1;
         self.roadmaps.clear();
         self.flows.clear();
         self.bytes = 0;
+    }
+
+    /// How many times the caches were dropped: a roadmap node remembered in an earlier
+    /// epoch must not be followed.
+    pub fn epoch(&self) -> u64 {
+        self.epoch
     }
 
     /// Starts a navigator update: fields used from now on are this update's.
@@ -314,17 +339,21 @@ impl Guidance {
         Ok(())
     }
 
-    /// Roadmap guidance for the agent of `query`; `avoid` is a roadmap node it must not
-    /// steer at (a stalled agent's re-plan). [`Missing`] when its roadmap or field is not
-    /// built yet.
+    /// Roadmap guidance for the agent of `query`, on its `route`. [`Missing`] when its
+    /// roadmap or field is not built yet.
     pub fn roadmap(
         &self,
         obstacles: &ObstacleSet,
         config: &NavConfig,
         query: &AgentQuery,
-        avoid: Option<u32>,
-        scratch: &mut Vec<Reverse<u64>>,
+        route: Route<'_>,
+        scratch: &mut WaypointScratch,
     ) -> Result<Option<Steer>, Missing> {
+        let Route {
+            avoid,
+            follow,
+            look,
+        } = route;
         let AgentQuery {
             class,
             radius,
@@ -350,7 +379,18 @@ impl Guidance {
             clearance,
             avoid,
         };
-        let Some(wp) = map.waypoint(field, obstacles, query, scratch) else {
+        let followed = follow.and_then(|sight| map.follow(field, obstacles, query, sight));
+        let (wp, looked) = match followed {
+            Some(f) if !look || f.seen.is_none() => (Some(f.waypoint), false),
+            Some(Followed {
+                seen: Some(seen), ..
+            }) => {
+                let wp = map.waypoint_seeing(field, obstacles, query, seen, scratch);
+                (wp, true)
+            }
+            _ => (map.waypoint(field, obstacles, query, scratch), true),
+        };
+        let Some(wp) = wp else {
             return Ok(None);
         };
         Ok(Some(Steer {
@@ -360,6 +400,8 @@ impl Guidance {
             },
             remaining: wp.remaining,
             node: wp.node,
+            looked,
+            plain: wp.plain,
         }))
     }
 
@@ -388,6 +430,8 @@ impl Guidance {
                 heading: goal_heading(&goal, aim),
                 remaining: p.distance(aim),
                 node: None,
+                looked: false,
+                plain: false,
             }));
         }
         let Some(entry) = self.flows.get(&class) else {
@@ -407,6 +451,8 @@ impl Guidance {
                 heading: Heading::Along(s.direction),
                 remaining: s.distance,
                 node: None,
+                looked: false,
+                plain: false,
             }),
             _ => {
                 let rings = (2.0 * radius / grid.cell_size()).ceil() as usize + 1;
@@ -414,6 +460,8 @@ impl Guidance {
                     heading: Heading::Toward(c),
                     remaining: cost,
                     node: None,
+                    looked: false,
+                    plain: false,
                 })
             }
         })

@@ -62,5 +62,7 @@ pub use config::NavConfig;
 pub use flow_field::{FlowField, FlowFieldConfig, FlowGrid};
 pub use goal::{direct_velocity, Goal, Navigation, OnArrival};
 pub use navigator::{AgentPlan, NavEvents, Navigator};
-pub use roadmap::{Roadmap, RoadmapConfig, RoadmapField, Waypoint, WaypointQuery};
+pub use roadmap::{
+    Followed, Roadmap, RoadmapConfig, RoadmapField, Sight, Waypoint, WaypointQuery, WaypointScratch,
+};
 pub use stall::{StallConfig, StallTracker};

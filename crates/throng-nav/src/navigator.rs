@@ -16,10 +16,10 @@
 
 use crate::config::NavConfig;
 use crate::goal::{direct_velocity, Goal, Navigation, OnArrival};
-use crate::guidance::{AgentQuery, Guidance, Heading, Missing, OverBudget, Steer};
-use rayon::prelude::*;
+use crate::guidance::{AgentQuery, Guidance, Heading, Missing, OverBudget, Route, Steer};
+use crate::roadmap::{Sight, WaypointScratch};
 use crate::stall::StallTracker;
-use std::cmp::Reverse;
+use rayon::prelude::*;
 use throng_core::glam::Vec2;
 use throng_core::normalize;
 use throng_core::{AgentHandle, AgentMap, World};
@@ -73,6 +73,11 @@ struct PlanState {
     direct_detour: bool,
     /// The point the agent walked at in the last update, if it walked at a point.
     waypoint: Option<Vec2>,
+    /// The roadmap node it steers at (or last steered at, if it now walks at its goal),
+    /// and the guidance epoch of that roadmap.
+    follow: Option<(Sight, u64)>,
+    /// When it next looks at every roadmap node instead of following its path, s.
+    look_at: f64,
     /// Who the agent is in this update (none when it stands still or has left).
     query: Option<AgentQuery>,
     /// Its radius in this update, m.
@@ -105,6 +110,8 @@ impl PlanState {
             avoid: None,
             direct_detour: false,
             waypoint: None,
+            follow: None,
+            look_at: f64::NEG_INFINITY,
             query: None,
             radius: 0.0,
             outcome: Outcome::Pending,
@@ -117,6 +124,46 @@ impl PlanState {
         self.detour_until = f64::NEG_INFINITY;
         self.avoid = None;
         self.direct_detour = false;
+        self.follow = None;
+    }
+
+    /// The agent's sight of the roadmap node it steered at in this roadmap epoch, if any,
+    /// and whether it looks at every node now instead of following its path from there.
+    fn following(&mut self, epoch: u64, now: f64) -> (Option<&mut Sight>, bool) {
+        let look = now >= self.look_at;
+        let sight = self
+            .follow
+            .as_mut()
+            .filter(|(_, e)| *e == epoch)
+            .map(|(s, _)| s);
+        (sight, look)
+    }
+
+    /// Remembers the roadmap node the agent steers at (or, walking at its goal, the last
+    /// one it steered at), and when it looks at every node again if it just did.
+    fn followed(
+        &mut self,
+        config: &NavConfig,
+        epoch: u64,
+        now: f64,
+        steer: Option<Steer>,
+        at: Vec2,
+    ) {
+        // Walking at the goal, it keeps the node it came by: if it loses sight of the goal,
+        // it follows its path from there.
+        if let Some(s) = steer.filter(|s| s.node.is_some()) {
+            let n = s.node.unwrap_or_default();
+            let known = self
+                .follow
+                .is_some_and(|(f, e)| e == epoch && f.node() == n && f.plain() == s.plain);
+            if !known {
+                self.follow = Some((Sight::new(n, s.plain), epoch));
+            }
+        }
+        if steer.is_some_and(|s| s.looked) {
+            let interval = f64::from(config.roadmap.replan_interval.max(0.0));
+            self.look_at = now + interval * stretch(at);
+        }
     }
 }
 
@@ -338,7 +385,7 @@ impl Navigator {
             let frozen = &*world;
             states
                 .par_iter_mut()
-                .for_each_init(Vec::new, |scratch, (_, state)| {
+                .for_each_init(WaypointScratch::default, |scratch, (_, state)| {
                     if state.query.is_some() && !matches!(state.outcome, Outcome::Walk { .. }) {
                         state.outcome = state.walk(shared, frozen, &config, now, scratch);
                     }
@@ -437,7 +484,7 @@ impl PlanState {
         world: &World,
         config: &NavConfig,
         now: f64,
-        scratch: &mut Vec<Reverse<u64>>,
+        scratch: &mut WaypointScratch,
     ) -> Outcome {
         let Some(query) = self.query else {
             return Outcome::Pending;
@@ -464,6 +511,7 @@ impl PlanState {
         };
         let radius = self.radius;
         let far = straight > config.stall.far_factor * self.plan.goal_radius.max(radius);
+        self.followed(config, guidance.epoch(), now, steer, position);
         let stalled = self
             .stall
             .observe(&config.stall, now, remaining, far, speed);
@@ -484,12 +532,19 @@ impl PlanState {
         config: &NavConfig,
         query: &AgentQuery,
         now: f64,
-        scratch: &mut Vec<Reverse<u64>>,
+        scratch: &mut WaypointScratch,
     ) -> Result<Option<Steer>, Missing> {
         let detouring = now < self.detour_until;
         Ok(match self.plan.navigation {
             Navigation::Direct if self.direct_detour => {
-                let s = guidance.roadmap(world.obstacles(), config, query, None, scratch)?;
+                let (follow, look) = self.following(guidance.epoch(), now);
+                let obstacles = world.obstacles();
+                let route = Route {
+                    avoid: None,
+                    follow,
+                    look,
+                };
+                let s = guidance.roadmap(obstacles, config, query, route, scratch)?;
                 // The detour ends when the goal is in sight (or no roadmap helps).
                 if s.is_none_or(|s| s.node.is_none()) {
                     self.direct_detour = false;
@@ -500,7 +555,17 @@ impl PlanState {
             Navigation::Direct => None,
             Navigation::Roadmap => {
                 let avoid = if detouring { self.avoid } else { None };
-                guidance.roadmap(world.obstacles(), config, query, avoid, scratch)?
+                let (follow, look) = match avoid {
+                    None => self.following(guidance.epoch(), now),
+                    Some(_) => (None, true),
+                };
+                let obstacles = world.obstacles();
+                let route = Route {
+                    avoid,
+                    follow,
+                    look,
+                };
+                guidance.roadmap(obstacles, config, query, route, scratch)?
             }
             Navigation::FlowField => guidance.flow(world, config, query, detouring)?,
         })
@@ -528,6 +593,14 @@ impl PlanState {
             }
         }
     }
+}
+
+/// A factor from 1 to 2 drawn from the bits of `p`, which stretches an agent's replan
+/// interval so that agents planned in the same update look again in different ones.
+fn stretch(p: Vec2) -> f64 {
+    let bits = p.x.to_bits() ^ p.y.to_bits().rotate_left(16);
+    let mixed = bits.wrapping_mul(0x9E37_79B1) >> 8;
+    1.0 + f64::from(mixed) / f64::from(1u32 << 24)
 }
 
 /// The preferred velocity for `heading` from `p` at `speed` (m/s).

@@ -31,11 +31,24 @@ pub struct RoadmapConfig {
     /// How much farther than the agent radius from the obstacle edges the nodes sit, m.
     /// Default 0.1.
     pub margin: f32,
+    /// How often an agent looks again for the best roadmap node it can see, s of simulated
+    /// time. In between it follows its shortest path ([`Roadmap::follow`]): it keeps the
+    /// node it steers at while it sees it, and moves on to the next hop as soon as it sees
+    /// that; it looks again at once when it loses sight of its node, when its goal changes,
+    /// when it stalls and when the obstacles change. 0 looks every update, as RVO2's
+    /// Roadmap example does (one visibility test per candidate node cheaper than the
+    /// answer, against two). Each agent's interval is stretched by a factor from 1 to 2
+    /// drawn from its position, so that agents planned together do not all look again in
+    /// the same update. Default 1.
+    pub replan_interval: f32,
 }
 
 impl Default for RoadmapConfig {
     fn default() -> Self {
-        RoadmapConfig { margin: 0.1 }
+        RoadmapConfig {
+            margin: 0.1,
+            replan_interval: 1.0,
+        }
     }
 }
 
@@ -69,6 +82,84 @@ pub struct Waypoint {
     pub node: Option<u32>,
     /// Length of the remaining path through `point` to the goal, m.
     pub remaining: f32,
+    /// Whether `point` is seen only in plain line of sight, not with the query's
+    /// clearance (the agent is pressed nearer an edge than the clearance).
+    pub plain: bool,
+}
+
+/// How far past its clearance [`Roadmap::follow`] measures a line of sight, m: an agent
+/// can then move this far, at most, before the sight is tested again.
+const SIGHT_LIMIT: f32 = 1.0;
+
+/// Allowance for rounding when a remembered line of sight is trusted, m.
+const SIGHT_ROUNDING: f32 = 1e-3;
+
+/// Working memory of [`Roadmap::waypoint`], reused between calls so that a look at every
+/// node allocates nothing once it has grown.
+#[derive(Clone, Debug, Default)]
+pub struct WaypointScratch(Vec<Reverse<u64>>);
+
+/// What an agent following its path by [`Roadmap::follow`] remembers between calls.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Sight {
+    /// The node steered at.
+    node: u32,
+    /// Where the agent last saw it from, m.
+    from: Vec2,
+    /// How far the line of sight kept beyond its clearance then, m.
+    margin: f32,
+    /// The edge that last hid the next hop (`u32::MAX` if none).
+    blocker: u32,
+    /// Whether the node is followed in plain line of sight (clearance 0).
+    plain: bool,
+}
+
+impl Sight {
+    /// Sight of `node`, not yet tested; `plain` follows it in plain line of sight
+    /// (clearance 0), as an agent pressed nearer an edge than the clearance must, which
+    /// [`Waypoint::plain`] says.
+    pub fn new(node: u32, plain: bool) -> Self {
+        Sight {
+            node,
+            from: Vec2::ZERO,
+            margin: 0.0,
+            blocker: u32::MAX,
+            plain,
+        }
+    }
+
+    /// The node steered at.
+    pub fn node(&self) -> u32 {
+        self.node
+    }
+
+    /// Whether the node is followed in plain line of sight (clearance 0).
+    pub fn plain(&self) -> bool {
+        self.plain
+    }
+
+    /// Whether an agent at `p` surely still sees the node: it moved less than the margin
+    /// its line of sight had (less an allowance for rounding). Moving one end of a segment
+    /// by `d` changes its distance to an edge by at most `d`.
+    fn still_sees(&self, p: Vec2) -> bool {
+        p.distance(self.from) < self.margin - SIGHT_ROUNDING
+    }
+
+    fn seen_from(&mut self, p: Vec2, margin: f32) {
+        self.from = p;
+        self.margin = margin;
+    }
+}
+
+/// Where [`Roadmap::follow`] leads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Followed {
+    /// Where to walk.
+    pub waypoint: Waypoint,
+    /// The farthest node along the path that the agent sees (the one steered at, unless it
+    /// stands on it), or `None` when it sees the goal.
+    pub seen: Option<u32>,
 }
 
 /// What [`Roadmap::waypoint`] is asked: where an agent is, where it is going, and how it
@@ -83,6 +174,12 @@ pub struct WaypointQuery {
     pub clearance: f32,
     /// A node not to steer at (the one just reached), if any.
     pub avoid: Option<u32>,
+}
+
+/// A candidate node as one ordered number: the bits of its path cost (finite and not
+/// negative, so they order like the numbers) above its index, which breaks ties.
+fn key(cost: f32, node: u32) -> u64 {
+    (u64::from(cost.to_bits()) << 32) | u64::from(node)
 }
 
 /// Outward (walkable-side) normal of an edge with unit direction `u`: agents keep to the
@@ -253,7 +350,35 @@ impl Roadmap {
         field: &RoadmapField,
         obstacles: &ObstacleSet,
         query: WaypointQuery,
-        scratch: &mut Vec<Reverse<u64>>,
+        scratch: &mut WaypointScratch,
+    ) -> Option<Waypoint> {
+        self.search(field, obstacles, query, None, scratch)
+    }
+
+    /// [`Roadmap::waypoint`] for an agent known to see node `seen` with
+    /// `query.clearance` (from [`Roadmap::follow`]): the same answer, found by testing only
+    /// the nodes cheaper than `seen`. The answer differs from [`Roadmap::waypoint`]'s if
+    /// the agent does not in fact see `seen`, or if `seen` is `query.avoid`.
+    pub fn waypoint_seeing(
+        &self,
+        field: &RoadmapField,
+        obstacles: &ObstacleSet,
+        query: WaypointQuery,
+        seen: u32,
+        scratch: &mut WaypointScratch,
+    ) -> Option<Waypoint> {
+        self.search(field, obstacles, query, Some(seen), scratch)
+    }
+
+    /// The waypoint search; with `seen`, only nodes cheaper than that visible one are
+    /// candidates, and it is the answer if none of them is visible.
+    fn search(
+        &self,
+        field: &RoadmapField,
+        obstacles: &ObstacleSet,
+        query: WaypointQuery,
+        seen: Option<u32>,
+        scratch: &mut WaypointScratch,
     ) -> Option<Waypoint> {
         let WaypointQuery {
             from: p,
@@ -266,33 +391,73 @@ impl Roadmap {
                 point: target,
                 node: None,
                 remaining: p.distance(target),
+                plain: false,
             });
         }
-        for c in [clearance, 0.0] {
+        // The visible node known, as a key, and its waypoint.
+        let known = seen
+            .filter(|&w| field.dist.get(w as usize).is_some_and(|d| d.is_finite()))
+            .map(|w| {
+                let cost = p.distance(self.nodes[w as usize]) + field.dist[w as usize];
+                (key(cost, w), self.waypoint_at(field, p, w, cost))
+            });
+        let bound = known.map(|(k, _)| k);
+        // An agent nearer an edge than the clearance sees nothing with it: every segment
+        // from it passes that near the edge. (The small allowance keeps the shortcut on
+        // the safe side of rounding.)
+        let pressed = known.is_none()
+            && obstacles.distance_to_edges_near(p, clearance) < clearance * (1.0 - 1e-5);
+        let passes: &[f32] = if pressed { &[0.0] } else { &[clearance, 0.0] };
+        for &c in passes {
             if c != clearance && obstacles.segment_clear(p, target, c) {
                 return Some(Waypoint {
                     point: target,
                     node: None,
                     remaining: p.distance(target),
+                    plain: true,
                 });
             }
             // Candidates are tried cheapest first (ties by node index) and the first visible
             // one wins: a binary heap, built in linear time, yields them in that order
             // without sorting the ones never reached.
-            let mut heap =
-                BinaryHeap::from(self.candidates(field, p, avoid, std::mem::take(scratch)));
+            let keys = std::mem::take(&mut scratch.0);
+            let mut heap = BinaryHeap::from(self.candidates(field, p, avoid, bound, keys));
             let mut found = None;
+            // The edges that hid the last candidates: most candidates hide behind the same
+            // few buildings, and testing an edge costs far less than a search.
+            let mut blockers = [u32::MAX; 4];
+            let mut hits = 0;
             while let Some(Reverse(key)) = heap.pop() {
                 // Costs are finite and not negative, so their bits order like the numbers.
                 let (cost, i) = (f32::from_bits((key >> 32) as u32), key as u32);
-                if obstacles.segment_clear(p, self.nodes[i as usize], c) {
-                    found = Some(self.waypoint_at(field, p, i, cost));
-                    break;
+                let node = self.nodes[i as usize];
+                if blockers
+                    .iter()
+                    .any(|&e| obstacles.edge_blocks(e, p, node, c))
+                {
+                    continue;
+                }
+                match obstacles.segment_blocker(p, node, c) {
+                    Some(edge) => {
+                        blockers[hits % blockers.len()] = edge;
+                        hits += 1;
+                    }
+                    None => {
+                        let wp = self.waypoint_at(field, p, i, cost);
+                        found = Some(Waypoint {
+                            plain: c != clearance,
+                            ..wp
+                        });
+                        break;
+                    }
                 }
             }
-            *scratch = heap.into_vec();
+            scratch.0 = heap.into_vec();
             if found.is_some() {
                 return found;
+            }
+            if let Some((_, wp)) = known {
+                return Some(wp);
             }
         }
         None
@@ -300,20 +465,103 @@ impl Roadmap {
 }
 
 impl Roadmap {
+    /// Where an agent at `query.from` that steered at node `sight.node` should walk now, by
+    /// its shortest path: on along the path while it sees the next hop (or the goal, at
+    /// `query.target`), else still at its node; `None` when it no longer sees its node, so
+    /// that the caller looks for the best visible node ([`Roadmap::waypoint`]). Visibility
+    /// is tested with `query.clearance` (or plain, if the sight is [`Sight::new`]'s
+    /// `plain`), as [`ObstacleSet::segment_clear`] judges it; `query.avoid` is not used.
+    ///
+    /// `sight` is updated (the node moves on along the path), and remembers what spares
+    /// most calls any search of the obstacles: how far the agent may move before its node
+    /// could be hidden, and the edge that last hid the next hop.
+    pub fn follow(
+        &self,
+        field: &RoadmapField,
+        obstacles: &ObstacleSet,
+        query: WaypointQuery,
+        sight: &mut Sight,
+    ) -> Option<Followed> {
+        let WaypointQuery {
+            from: p,
+            target,
+            clearance,
+            ..
+        } = query;
+        let i = sight.node as usize;
+        if !field.dist.get(i)?.is_finite() {
+            return None;
+        }
+        let clearance = if sight.plain { 0.0 } else { clearance };
+        if !sight.still_sees(p) {
+            let margin = obstacles
+                .segment_sight(p, self.nodes[i], clearance, SIGHT_LIMIT)
+                .ok()?;
+            sight.seen_from(p, margin);
+        }
+        loop {
+            let hop = field.next[sight.node as usize];
+            let q = if hop == TO_GOAL {
+                target
+            } else {
+                self.nodes[hop as usize]
+            };
+            if obstacles.edge_blocks(sight.blocker, p, q, clearance) {
+                break;
+            }
+            match obstacles.segment_sight(p, q, clearance, SIGHT_LIMIT) {
+                Err(edge) => {
+                    sight.blocker = edge;
+                    break;
+                }
+                Ok(_) if hop == TO_GOAL => {
+                    let waypoint = Waypoint {
+                        point: target,
+                        node: None,
+                        remaining: p.distance(target),
+                        plain: sight.plain,
+                    };
+                    return Some(Followed {
+                        waypoint,
+                        seen: None,
+                    });
+                }
+                Ok(margin) => {
+                    *sight = Sight::new(hop, sight.plain);
+                    sight.seen_from(p, margin);
+                }
+            }
+        }
+        let at = sight.node;
+        let cost = p.distance(self.nodes[at as usize]) + field.dist[at as usize];
+        Some(Followed {
+            waypoint: self.waypoint_at(field, p, at, cost),
+            seen: Some(at),
+        })
+    }
+
     /// Every node with a path to `field`'s goal but `avoid`, as keys ordered by the cost of
-    /// the path from `p` through it (m) and then by node index, in `keys` (emptied first).
+    /// the path from `p` through it (m) and then by node index ([`key`]), in `keys`
+    /// (emptied first); with a `bound`, only the keys below it.
     fn candidates(
         &self,
         field: &RoadmapField,
         p: Vec2,
         avoid: Option<u32>,
+        bound: Option<u64>,
         mut keys: Vec<Reverse<u64>>,
     ) -> Vec<Reverse<u64>> {
         keys.clear();
+        // A node's cost is at least its distance to the goal, so nodes farther from the
+        // goal than the bound's cost are skipped before their distance from `p` is taken.
+        let reach = bound.map_or(f32::INFINITY, |b| f32::from_bits((b >> 32) as u32));
+        let bound = bound.unwrap_or(u64::MAX);
         for (i, (&node, &d)) in self.nodes.iter().zip(&field.dist).enumerate() {
-            if d.is_finite() && avoid != Some(i as u32) {
-                let cost = p.distance(node) + d;
-                keys.push(Reverse((u64::from(cost.to_bits()) << 32) | i as u64));
+            if d.is_finite() && d <= reach && avoid != Some(i as u32) {
+                let k = key(p.distance(node) + d, i as u32);
+                if k < bound {
+                    keys.push(Reverse(k));
+                }
             }
         }
         keys
@@ -328,6 +576,7 @@ impl Roadmap {
                 point: node,
                 node: Some(i),
                 remaining: cost,
+                plain: false,
             };
         }
         let hop = field.next[i as usize];
@@ -340,6 +589,7 @@ impl Roadmap {
             point,
             node: (hop != TO_GOAL).then_some(hop),
             remaining: cost,
+            plain: false,
         }
     }
 }
@@ -380,7 +630,7 @@ impl RoadmapField {
         obstacles: &ObstacleSet,
         from: Vec2,
     ) -> Option<Vec<Vec2>> {
-        let mut scratch = Vec::new();
+        let mut scratch = WaypointScratch::default();
         let query = WaypointQuery {
             from,
             target: self.goal,

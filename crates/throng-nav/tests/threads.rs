@@ -51,8 +51,11 @@ fn run(threads: usize, steps: usize) -> (Vec<(u32, u32)>, String) {
                         },
                     ],
                     on_arrival: [OnArrival::Remove, OnArrival::Next, OnArrival::Stop][k % 3],
-                    navigation: [Navigation::Roadmap, Navigation::FlowField, Navigation::Direct]
-                        [k % 3],
+                    navigation: [
+                        Navigation::Roadmap,
+                        Navigation::FlowField,
+                        Navigation::Direct,
+                    ][k % 3],
                     pref_speed: 1.3,
                     goal_radius: 0.5,
                 },
@@ -66,7 +69,12 @@ fn run(threads: usize, steps: usize) -> (Vec<(u32, u32)>, String) {
             nav.update(&mut world, &mut events);
             log.push_str(&format!("{events:?}\n"));
             world.step();
-            positions.extend(world.positions().iter().map(|p| (p.x.to_bits(), p.y.to_bits())));
+            positions.extend(
+                world
+                    .positions()
+                    .iter()
+                    .map(|p| (p.x.to_bits(), p.y.to_bits())),
+            );
         }
         (positions, log)
     })

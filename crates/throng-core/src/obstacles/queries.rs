@@ -56,21 +56,72 @@ impl ObstacleSet {
     /// plain line of sight (an edge that only touches the segment does not block it). Only
     /// the edges whose boxes the widened segment meets are tested.
     pub fn segment_clear(&self, a: Vec2, b: Vec2, clearance: f32) -> bool {
-        let Some(bvh) = &self.bvh else { return true };
+        self.segment_blocker(a, b, clearance).is_none()
+    }
+
+    /// An edge that keeps the segment `a–b` from being clear with `clearance` (m), as
+    /// [`ObstacleSet::segment_clear`] judges: the index of its first vertex in
+    /// [`ObstacleSet::vertices`]; `None` when the segment is clear. Which blocking edge is
+    /// returned when several block is fixed by the set's contents, but otherwise
+    /// unspecified. Callers testing many segments from one point test the last blockers
+    /// first ([`ObstacleSet::edge_blocks`]), which is much cheaper than a search.
+    pub fn segment_blocker(&self, a: Vec2, b: Vec2, clearance: f32) -> Option<u32> {
+        let bvh = self.bvh.as_ref()?;
         if self.vertices.is_empty() {
-            return true;
+            return None;
         }
         let c = clearance.max(0.0);
-        let c_sq = c * c;
         let pad = Vec2::splat(c);
-        let mut candidates =
-            bvh.leaves(|node| segment_meets_box(a, b, node.mins() - pad, node.maxs() + pad));
-        !candidates.any(|leaf| {
-            let v = &self.vertices[self.leaf_vertex(leaf) as usize];
+        bvh.leaves(|node| segment_meets_box(a, b, node.mins() - pad, node.maxs() + pad))
+            .map(|leaf| self.leaf_vertex(leaf))
+            .find(|&edge| self.edge_blocks(edge, a, b, c))
+    }
+
+    /// Line of sight with a margin: `Ok(m)` when the segment `a–b` is clear with
+    /// `clearance` (m), where `m` is how much farther than `clearance` it keeps from every
+    /// edge, m, capped at `limit` (so a segment with one end moved by less than `m` is still
+    /// clear, up to rounding); `Err(edge)` with a blocking edge otherwise, as
+    /// [`ObstacleSet::segment_blocker`] finds one. Only edges within `clearance + limit`
+    /// of the segment are tested.
+    pub fn segment_sight(&self, a: Vec2, b: Vec2, clearance: f32, limit: f32) -> Result<f32, u32> {
+        let limit = limit.max(0.0);
+        let Some(bvh) = self.bvh.as_ref() else {
+            return Ok(limit);
+        };
+        let c = clearance.max(0.0);
+        let pad = Vec2::splat(c + limit);
+        let reach_sq = (c + limit) * (c + limit);
+        let mut nearest_sq = f32::INFINITY;
+        for leaf in bvh.leaves(|node| segment_meets_box(a, b, node.mins() - pad, node.maxs() + pad))
+        {
+            let edge = self.leaf_vertex(leaf);
+            let v = &self.vertices[edge as usize];
             let (p, q) = (v.point, self.vertices[v.next as usize].point);
-            segments_cross_properly(a, b, p, q)
-                || (c > 0.0 && segment_segment_distance_sq(a, b, p, q) < c_sq)
-        })
+            if segments_cross_properly(a, b, p, q) {
+                return Err(edge);
+            }
+            let d_sq = segment_segment_distance_sq(a, b, p, q);
+            if c > 0.0 && d_sq < c * c {
+                return Err(edge);
+            }
+            if d_sq < reach_sq {
+                nearest_sq = nearest_sq.min(d_sq);
+            }
+        }
+        Ok((nearest_sq.sqrt() - c).clamp(0.0, limit))
+    }
+
+    /// Whether the edge from vertex `edge` (an index into [`ObstacleSet::vertices`]) to
+    /// the next keeps the segment `a–b` from being clear with `clearance` (m): it crosses
+    /// the segment, or comes nearer than `clearance`. `false` for an index out of range.
+    pub fn edge_blocks(&self, edge: u32, a: Vec2, b: Vec2, clearance: f32) -> bool {
+        let Some(v) = self.vertices.get(edge as usize) else {
+            return false;
+        };
+        let c = clearance.max(0.0);
+        let (p, q) = (v.point, self.vertices[v.next as usize].point);
+        segments_cross_properly(a, b, p, q)
+            || (c > 0.0 && segment_segment_distance_sq(a, b, p, q) < c * c)
     }
 }
 

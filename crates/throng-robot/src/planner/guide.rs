@@ -14,7 +14,7 @@ use throng_nav::{Roadmap, RoadmapField, WaypointQuery};
 pub struct RoadmapGuide {
     built: Option<(Roadmap, RoadmapField)>,
     key: (u64, usize, u32, [u64; 2]),
-    scratch: Vec<(f32, u32)>,
+    scratch: throng_nav::WaypointScratch,
 }
 
 impl RoadmapGuide {
