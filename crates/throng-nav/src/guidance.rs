@@ -379,12 +379,15 @@ impl Guidance {
             clearance,
             avoid,
         };
+        // A look finds what looking at every node finds; the node followed in sight with
+        // the clearance only bounds it.
+        let plain = follow.as_ref().is_some_and(|s| s.plain());
         let followed = follow.and_then(|sight| map.follow(field, obstacles, query, sight));
         let (wp, looked) = match followed {
-            Some(f) if !look || f.seen.is_none() => (Some(f.waypoint), false),
+            Some(f) if !look => (Some(f.waypoint), false),
             Some(Followed {
                 seen: Some(seen), ..
-            }) => {
+            }) if !plain => {
                 let wp = map.waypoint_seeing(field, obstacles, query, seen, scratch);
                 (wp, true)
             }

@@ -59,7 +59,10 @@
 //!   other or an obstacle's edge), `rvo2_compatible` (default false; true steps exactly as
 //!   RVO2 does, without Throng's improvements), `nav_memory_mib` (default 1024: the memory
 //!   roadmaps and flow fields may hold; beyond it unused fields are dropped and flow-field
-//!   agents whose field does not fit follow the roadmap).
+//!   agents whose field does not fit follow the roadmap), `roadmap_replan` (s, default 1:
+//!   how often roadmap agents look at every roadmap node again for the best one in sight;
+//!   in between they follow their shortest path; 0 looks every step, as RVO2's Roadmap
+//!   example does).
 //! - `[defaults]`: the agent fields `radius` (1.5), `max_speed` (2), `pref_speed` (1),
 //!   `neighbor_dist` (15), `max_neighbors` (10), `time_horizon` (10), `time_horizon_obst`
 //!   (10), `goal_radius` (the agent's radius: a point goal is reached within it),
@@ -111,6 +114,7 @@
 //! | `time_step` | 0.0001 to 10 s |
 //! | `max_steps` | 1 to 10⁹ |
 //! | `nav_memory_mib` | 1 to 1 048 576 MiB (default 1024) |
+//! | `roadmap_replan` | 0 to 10 000 s (default 1) |
 //! | `max_neighbors` | 0 to 1024 |
 //! | `priority` | 0 to 10³⁰ |
 //! | `count` (groups, spawners), `columns × rows` | 1 to 10⁷ agents in the scene |

@@ -64,6 +64,13 @@ pub(crate) const NEIGHBOR_DIST: Limit = Limit::of(core::NEIGHBOR_DIST, "m");
 pub(crate) const TIME_HORIZON: Limit = Limit::of(core::TIME_HORIZON, "s");
 /// The time step, s.
 pub(crate) const TIME_STEP: Limit = Limit::of(core::TIME_STEP, "s");
+/// How often roadmap agents look again for their best node, s (0: every step).
+pub(crate) const ROADMAP_REPLAN: Limit = Limit {
+    min: 0.0,
+    min_open: false,
+    max: 1e4,
+    unit: "s",
+};
 /// A length that may be 0 (goal radius, jitter), m.
 pub(crate) const LENGTH: Limit = Limit {
     min: 0.0,

@@ -330,10 +330,17 @@ fn simulation(r: &Resolver<'_, '_>, raw: &RawScene) -> Result<Simulation, SceneE
             ),
         ));
     }
+    let roadmap_replan = s.roadmap_replan.unwrap_or(d.roadmap_replan);
+    r.number(
+        "simulation.roadmap_replan",
+        roadmap_replan,
+        &limits::ROADMAP_REPLAN,
+    )?;
     Ok(Simulation {
         time_step,
         max_steps,
         nav_memory_mib,
+        roadmap_replan,
         stop: s.stop.unwrap_or(d.stop),
         seed: s.seed.unwrap_or(d.seed),
         allow_overlap: s.allow_overlap.unwrap_or(d.allow_overlap),

@@ -55,6 +55,11 @@ pub struct Simulation {
     /// first, and flow-field agents whose field does not fit follow the roadmap instead
     /// (see `NavConfig::memory_budget` in throng-nav).
     pub nav_memory_mib: u64,
+    /// How often roadmap agents look again at every roadmap node for the best one they
+    /// see, s (`roadmap_replan`, 0 to 10 000; default 1). In between they follow their
+    /// shortest path; 0 looks every step, as RVO2's Roadmap example does (see
+    /// `RoadmapConfig::replan_interval` in throng-nav).
+    pub roadmap_replan: f32,
 }
 
 impl Default for Simulation {
@@ -67,6 +72,7 @@ impl Default for Simulation {
             allow_overlap: false,
             rvo2_compatible: false,
             nav_memory_mib: 1024,
+            roadmap_replan: 1.0,
         }
     }
 }

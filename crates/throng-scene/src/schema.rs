@@ -149,6 +149,7 @@ pub(crate) struct RawSimulation {
     pub allow_overlap: Option<bool>,
     pub rvo2_compatible: Option<bool>,
     pub nav_memory_mib: Option<u64>,
+    pub roadmap_replan: Option<f32>,
 }
 
 with_agent_fields! { "radius";

@@ -5,7 +5,7 @@ use crate::scene::{Scene, Stop};
 use crate::validate::num;
 use throng_core::glam::Vec2;
 use throng_core::{AgentHandle, ObstacleKind, StepParams, World};
-use throng_nav::{Goal, NavConfig, Navigator};
+use throng_nav::{Goal, NavConfig, Navigator, RoadmapConfig};
 
 impl Scene {
     /// A world stepping by `simulation.time_step` (in RVO2-compatible mode when
@@ -35,6 +35,10 @@ impl Scene {
         let mut navigator = Navigator::with_config(NavConfig {
             memory_budget: usize::try_from(self.simulation.nav_memory_mib << 20)
                 .unwrap_or(usize::MAX),
+            roadmap: RoadmapConfig {
+                replan_interval: self.simulation.roadmap_replan,
+                ..RoadmapConfig::default()
+            },
             ..NavConfig::default()
         });
         for a in &self.agents {

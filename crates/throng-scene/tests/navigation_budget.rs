@@ -1,5 +1,5 @@
-//! `[simulation] nav_memory_mib`: read, range-checked as written, and handed to the
-//! navigator the scene builds.
+//! `[simulation] nav_memory_mib` and `roadmap_replan`: read, range-checked as written, and
+//! handed to the navigator the scene builds.
 
 use std::path::Path;
 use throng_scene::{parse_str, Format};
@@ -29,5 +29,22 @@ fn a_budget_out_of_range_is_refused_where_it_is_written() {
         assert!(m.contains("budget.toml:2:"), "{m}");
         assert!(m.contains("simulation.nav_memory_mib"), "{m}");
         assert!(m.contains(&format!("got {bad}")), "{m}");
+    }
+}
+
+#[test]
+fn the_roadmap_replan_interval_reaches_the_navigator_and_is_range_checked() {
+    let default = scene("").unwrap();
+    let (_, _, nav) = default.build_world().unwrap();
+    assert_eq!(nav.config().roadmap.replan_interval, 1.0);
+    let every_step = scene("roadmap_replan = 0").unwrap();
+    let (_, _, nav) = every_step.build_world().unwrap();
+    assert_eq!(nav.config().roadmap.replan_interval, 0.0);
+    for bad in ["-1", "1e5"] {
+        let e = scene(&format!("roadmap_replan = {bad}")).unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("budget.toml:2:"), "{m}");
+        assert!(m.contains("simulation.roadmap_replan"), "{m}");
+        assert!(m.contains(bad), "{m}");
     }
 }
