@@ -1,18 +1,24 @@
 //! [`Navigator`]: each agent's plan (a goal sequence and what to do on arrival), arrival
 //! tracking, stall detection, and the preferred velocities that follow from them.
 //!
-//! One [`Navigator::update`] per step, before [`World::step`], in slot order:
-//! 1. arrivals: advance goal sequences, remove agents that leave;
-//! 2. guidance: each agent's heading from its [`Navigation`] (straight at the goal, the
-//!    roadmap's next visible waypoint, or the flow field's descent direction), built on
-//!    first use from the world's obstacles and shared by every agent with the same goal
-//!    and radius class;
+//! One [`Navigator::update`] per step, before [`World::step`]:
+//! 1. arrivals, in handle order: advance goal sequences, remove agents that leave;
+//! 2. guidance, every agent in parallel: its heading from its [`Navigation`] (straight at
+//!    the goal, the roadmap's best visible node — looked for every
+//!    [`RoadmapConfig::replan_interval`](crate::RoadmapConfig::replan_interval), its
+//!    shortest path followed in between — or the flow field's descent direction). Roadmaps
+//!    and fields are built on first use from the world's obstacles, in handle order
+//!    between parallel passes, and shared by every agent with the same goal and radius
+//!    class;
 //! 3. stalls: agents far from their goal that stopped getting closer are reported in
 //!    [`NavEvents::stalled`] and re-planned (roadmap: the waypoint they were stuck on is
 //!    avoided for a while; flow field: they follow the best nearby cell for a while;
 //!    direct: only with [`NavConfig::help_stalled`], by following the roadmap until the
 //!    goal is in sight);
-//! 4. the preferred velocities are written to the world.
+//! 4. the preferred velocities are written to the world, in handle order.
+//!
+//! Every agent's result depends on its own state and the shared guidance alone, so results
+//! are bitwise the same on any number of threads.
 
 use crate::config::NavConfig;
 use crate::goal::{direct_velocity, Goal, Navigation, OnArrival};
