@@ -81,9 +81,9 @@ fn run(threads: usize, steps: usize) -> (Vec<(u32, u32)>, String) {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "400 steps: run in release")]
+#[cfg_attr(debug_assertions, ignore = "450 steps: run in release")]
 fn navigation_is_the_same_on_any_number_of_threads() {
-    let one = run(1, 400);
+    let one = run(1, 450);
     // The scene is a real test: agents reach goals, leave and are refused fields.
     for needle in [
         "reached: [(AgentHandle",
@@ -94,7 +94,7 @@ fn navigation_is_the_same_on_any_number_of_threads() {
         assert!(one.1.contains(needle), "no {needle} in\n{}", one.1);
     }
     for threads in [2, 16] {
-        let other = run(threads, 400);
+        let other = run(threads, 450);
         assert!(one.0 == other.0, "positions differ on {threads} threads");
         assert_eq!(one.1, other.1, "events differ on {threads} threads");
     }
