@@ -6,7 +6,9 @@
 use crate::config::NavConfig;
 use crate::flow_field::{FlowField, FlowGrid};
 use crate::goal::Goal;
-use crate::roadmap::{Followed, Roadmap, RoadmapField, Sight, WaypointQuery, WaypointScratch};
+use crate::roadmap::{
+    Followed, Roadmap, RoadmapField, Sight, WaypointQuery, WaypointScratch, TO_GOAL,
+};
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use throng_core::glam::Vec2;
@@ -72,6 +74,9 @@ pub(crate) struct Steer {
     pub looked: bool,
     /// Whether the node is seen only in plain line of sight, not with the clearance.
     pub plain: bool,
+    /// For roadmap guidance, what the agent now follows: the node steered at, or
+    /// [`TO_GOAL`] when it walks at the goal, and whether in plain line of sight.
+    pub sight: Option<(u32, bool)>,
 }
 
 /// A cached field and the navigator update that last used it. Agents read fields in
@@ -405,6 +410,7 @@ impl Guidance {
             node: wp.node,
             looked,
             plain: wp.plain,
+            sight: Some((wp.node.unwrap_or(TO_GOAL), wp.plain)),
         }))
     }
 
@@ -435,6 +441,7 @@ impl Guidance {
                 node: None,
                 looked: false,
                 plain: false,
+                sight: None,
             }));
         }
         let Some(entry) = self.flows.get(&class) else {
@@ -456,6 +463,7 @@ impl Guidance {
                 node: None,
                 looked: false,
                 plain: false,
+                sight: None,
             }),
             _ => {
                 let rings = (2.0 * radius / grid.cell_size()).ceil() as usize + 1;
@@ -465,6 +473,7 @@ impl Guidance {
                     node: None,
                     looked: false,
                     plain: false,
+                    sight: None,
                 })
             }
         })

@@ -63,6 +63,7 @@ pub use flow_field::{FlowField, FlowFieldConfig, FlowGrid};
 pub use goal::{direct_velocity, Goal, Navigation, OnArrival};
 pub use navigator::{AgentPlan, NavEvents, Navigator};
 pub use roadmap::{
-    Followed, Roadmap, RoadmapConfig, RoadmapField, Sight, Waypoint, WaypointQuery, WaypointScratch,
+    Followed, Roadmap, RoadmapConfig, RoadmapField, Sight, Waypoint, WaypointQuery,
+    WaypointScratch, TO_GOAL,
 };
 pub use stall::{StallConfig, StallTracker};

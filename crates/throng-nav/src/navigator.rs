@@ -79,8 +79,8 @@ struct PlanState {
     direct_detour: bool,
     /// The point the agent walked at in the last update, if it walked at a point.
     waypoint: Option<Vec2>,
-    /// The roadmap node it steers at (or last steered at, if it now walks at its goal),
-    /// and the guidance epoch of that roadmap.
+    /// Its sight of the roadmap node it steers at (or of its goal), and the guidance epoch
+    /// of that roadmap.
     follow: Option<(Sight, u64)>,
     /// When it next looks at every roadmap node instead of following its path, s.
     look_at: f64,
@@ -145,8 +145,8 @@ impl PlanState {
         (sight, look)
     }
 
-    /// Remembers the roadmap node the agent steers at (or, walking at its goal, the last
-    /// one it steered at), and when it looks at every node again if it just did.
+    /// Remembers the roadmap node the agent steers at (or that it walks at its goal), and
+    /// when it looks at every node again if it just did.
     fn followed(
         &mut self,
         config: &NavConfig,
@@ -155,15 +155,12 @@ impl PlanState {
         steer: Option<Steer>,
         at: Vec2,
     ) {
-        // Walking at the goal, it keeps the node it came by: if it loses sight of the goal,
-        // it follows its path from there.
-        if let Some(s) = steer.filter(|s| s.node.is_some()) {
-            let n = s.node.unwrap_or_default();
+        if let Some((n, plain)) = steer.and_then(|s| s.sight) {
             let known = self
                 .follow
-                .is_some_and(|(f, e)| e == epoch && f.node() == n && f.plain() == s.plain);
+                .is_some_and(|(f, e)| e == epoch && f.node() == n && f.plain() == plain);
             if !known {
-                self.follow = Some((Sight::new(n, s.plain), epoch));
+                self.follow = Some((Sight::new(n, plain), epoch));
             }
         }
         if steer.is_some_and(|s| s.looked) {
@@ -561,10 +558,7 @@ impl PlanState {
             Navigation::Direct => None,
             Navigation::Roadmap => {
                 let avoid = if detouring { self.avoid } else { None };
-                let (follow, look) = match avoid {
-                    None => self.following(guidance.epoch(), now),
-                    Some(_) => (None, true),
-                };
+                let (follow, look) = self.following(guidance.epoch(), now);
                 let obstacles = world.obstacles();
                 let route = Route {
                     avoid,

@@ -116,7 +116,7 @@ pub struct Sight {
 }
 
 impl Sight {
-    /// Sight of `node`, not yet tested; `plain` follows it in plain line of sight
+    /// Sight of `node` (or of the goal, for [`TO_GOAL`]), not yet tested; `plain` follows it in plain line of sight
     /// (clearance 0), as an agent pressed nearer an edge than the clearance must, which
     /// [`Waypoint::plain`] says.
     pub fn new(node: u32, plain: bool) -> Self {
@@ -357,8 +357,8 @@ impl Roadmap {
 
     /// [`Roadmap::waypoint`] for an agent known to see node `seen` with
     /// `query.clearance` (from [`Roadmap::follow`]): the same answer, found by testing only
-    /// the nodes cheaper than `seen`. The answer differs from [`Roadmap::waypoint`]'s if
-    /// the agent does not in fact see `seen`, or if `seen` is `query.avoid`.
+    /// the nodes cheaper than `seen` (a `seen` that is `query.avoid` bounds nothing). The
+    /// answer differs from [`Roadmap::waypoint`]'s if the agent does not in fact see `seen`.
     pub fn waypoint_seeing(
         &self,
         field: &RoadmapField,
@@ -396,6 +396,7 @@ impl Roadmap {
         }
         // The visible node known, as a key, and its waypoint.
         let known = seen
+            .filter(|&w| avoid != Some(w))
             .filter(|&w| field.dist.get(w as usize).is_some_and(|d| d.is_finite()))
             .map(|w| {
                 let cost = p.distance(self.nodes[w as usize]) + field.dist[w as usize];
@@ -468,9 +469,11 @@ impl Roadmap {
     /// Where an agent at `query.from` that steered at node `sight.node` should walk now, by
     /// its shortest path: on along the path while it sees the next hop (or the goal, at
     /// `query.target`), else still at its node; `None` when it no longer sees its node, so
-    /// that the caller looks for the best visible node ([`Roadmap::waypoint`]). Visibility
+    /// that the caller looks for the best visible node ([`Roadmap::waypoint`]). An agent
+    /// whose sight is of the goal ([`TO_GOAL`]) walks at it while it sees it. Visibility
     /// is tested with `query.clearance` (or plain, if the sight is [`Sight::new`]'s
-    /// `plain`), as [`ObstacleSet::segment_clear`] judges it; `query.avoid` is not used.
+    /// `plain`), as [`ObstacleSet::segment_clear`] judges it. The path is not followed onto
+    /// `query.avoid`, and a sight of that node is `None`.
     ///
     /// `sight` is updated (the node moves on along the path), and remembers what spares
     /// most calls any search of the obstacles: how far the agent may move before its node
@@ -486,13 +489,36 @@ impl Roadmap {
             from: p,
             target,
             clearance,
-            ..
+            avoid,
         } = query;
+        if avoid == Some(sight.node) {
+            return None;
+        }
+        let clearance = if sight.plain { 0.0 } else { clearance };
+        if sight.node == TO_GOAL {
+            // Walking at the goal. A goal region's nearest point moves no more than the
+            // agent, so the remembered margin holds for it too.
+            if !sight.still_sees(p) {
+                let margin = obstacles
+                    .segment_sight(p, target, clearance, SIGHT_LIMIT)
+                    .ok()?;
+                sight.seen_from(p, margin);
+            }
+            let waypoint = Waypoint {
+                point: target,
+                node: None,
+                remaining: p.distance(target),
+                plain: sight.plain,
+            };
+            return Some(Followed {
+                waypoint,
+                seen: None,
+            });
+        }
         let i = sight.node as usize;
         if !field.dist.get(i)?.is_finite() {
             return None;
         }
-        let clearance = if sight.plain { 0.0 } else { clearance };
         if !sight.still_sees(p) {
             let margin = obstacles
                 .segment_sight(p, self.nodes[i], clearance, SIGHT_LIMIT)
@@ -501,6 +527,9 @@ impl Roadmap {
         }
         loop {
             let hop = field.next[sight.node as usize];
+            if avoid == Some(hop) {
+                break;
+            }
             let q = if hop == TO_GOAL {
                 target
             } else {

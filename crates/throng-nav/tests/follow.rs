@@ -5,7 +5,7 @@
 use proptest::prelude::*;
 use throng_core::glam::Vec2;
 use throng_core::{ObstacleKind, ObstacleSet};
-use throng_nav::{Roadmap, Sight, WaypointQuery};
+use throng_nav::{Roadmap, Sight, WaypointQuery, TO_GOAL};
 
 /// 3 × 3 square pillars of side 3 m, 6 m apart, centred on (6, 6).
 fn pillars() -> ObstacleSet {
@@ -67,7 +67,7 @@ proptest! {
                 }
             }
             if memo.is_none() {
-                memo = full.and_then(|w| w.node.filter(|_| !w.plain)).map(|n| Sight::new(n, false));
+                memo = full.map(|w| Sight::new(w.node.unwrap_or(TO_GOAL), w.plain));
             }
         }
     }
