@@ -344,6 +344,58 @@ impl Guidance {
         Ok(())
     }
 
+    /// The rest of a roadmap path for drawing, m: from `node` of the roadmap of `class`
+    /// (or straight to the goal, for [`TO_GOAL`]) along the shortest path to `goal`'s
+    /// target; `None` when that roadmap or field is not built.
+    pub fn roadmap_route(&self, class: u32, goal: &Goal, node: u32) -> Option<Vec<Vec2>> {
+        let entry = self.roadmaps.get(&class)?;
+        let target = goal.target();
+        let field = &entry.fields.get(&GoalKey::of(&Goal::Point(target)))?.field;
+        let mut points = Vec::new();
+        let mut at = node;
+        // A path visits each node once; the bound only guards against a corrupt field.
+        for _ in 0..=entry.map.nodes().len() {
+            if at == TO_GOAL {
+                break;
+            }
+            points.push(*entry.map.nodes().get(at as usize)?);
+            at = field.next(at as usize);
+        }
+        points.push(target);
+        Some(points)
+    }
+
+    /// A flow-field path for drawing, m: from `from`, a cell at a time down the field of
+    /// `goal` over the grid of `class`, until the goal is within a cell or after `limit`
+    /// points; `None` when that grid or field is not built.
+    pub fn flow_route(
+        &self,
+        class: u32,
+        goal: &Goal,
+        from: Vec2,
+        limit: usize,
+    ) -> Option<Vec<Vec2>> {
+        let entry = self.flows.get(&class)?;
+        let field = &entry.fields.get(&GoalKey::of(goal))?.field;
+        let step = entry.grid.cell_size();
+        let mut points = vec![from];
+        let mut p = from;
+        while points.len() < limit {
+            if goal.nearest_point(p).distance(p) <= step {
+                points.push(goal.nearest_point(p));
+                break;
+            }
+            match field.sample(&entry.grid, p) {
+                Some(s) if s.direction != Vec2::ZERO => {
+                    p += s.direction * step;
+                    points.push(p);
+                }
+                _ => break,
+            }
+        }
+        Some(points)
+    }
+
     /// Roadmap guidance for the agent of `query`, on its `route`. [`Missing`] when its
     /// roadmap or field is not built yet.
     pub fn roadmap(

@@ -306,6 +306,29 @@ impl Navigator {
         self.state(agent)?.waypoint
     }
 
+    /// The path `agent` is on, for debug drawing, m: its position in `world`, then the
+    /// roadmap nodes it will pass (from the one it steers at) and its goal's target; for a
+    /// flow-field agent, a point a cell down the field at a time (at most 10 000); for a
+    /// direct agent, or one whose guidance is not built yet, its position and goal's
+    /// target. `None` for an agent with no plan, no goal left, or not in `world`.
+    pub fn path(&self, agent: AgentHandle, world: &World) -> Option<Vec<Vec2>> {
+        let s = self.state(agent)?;
+        let goal = *s.plan.goals.get(s.current)?;
+        let p = world.position(agent).ok()?;
+        let radius = world.agent_params(agent).ok()?.radius;
+        let (class, _) = self.config.radius_class(radius);
+        let epoch = self.guidance.epoch();
+        let route = match s.plan.navigation {
+            Navigation::FlowField => self.guidance.flow_route(class, &goal, p, 10_000),
+            _ => s
+                .follow
+                .filter(|&(_, e)| e == epoch)
+                .and_then(|(sight, _)| self.guidance.roadmap_route(class, &goal, sight.node()))
+                .map(|rest| std::iter::once(p).chain(rest).collect()),
+        };
+        Some(route.unwrap_or_else(|| vec![p, goal.target()]))
+    }
+
     /// Whether `agent` has reached its last goal at least once.
     pub fn finished(&self, agent: AgentHandle) -> bool {
         self.state(agent).is_some_and(|s| s.finished)
@@ -747,6 +770,46 @@ mod tests {
         }
         assert!(nav.finished(a), "at {}", world.position(a).unwrap());
         assert_eq!(nav.stalled_count(), 0);
+    }
+
+    #[test]
+    fn paths_for_drawing_go_round_the_wall_to_the_goal() {
+        for navigation in [
+            Navigation::Roadmap,
+            Navigation::FlowField,
+            Navigation::Direct,
+        ] {
+            let mut world = small_world();
+            world
+                .add_obstacle(&wall(), throng_core::ObstacleKind::Solid)
+                .unwrap();
+            let a = world.add_agent(Vec2::new(0.0, 0.5)).unwrap();
+            let goal = Vec2::new(10.0, 0.0);
+            let mut nav = Navigator::new();
+            let mut plan = AgentPlan::to_point(goal, 1.2, 0.3);
+            plan.navigation = navigation;
+            nav.set_plan(a, plan);
+            nav.update(&mut world, &mut NavEvents::default());
+            let path = nav.path(a, &world).unwrap();
+            assert_eq!(path[0], world.position(a).unwrap(), "{navigation:?}");
+            let end = *path.last().unwrap();
+            assert!(end.distance(goal) < 0.2, "{navigation:?} ends at {end}");
+            if navigation == Navigation::Direct {
+                assert_eq!(path, [Vec2::new(0.0, 0.5), goal]);
+                continue;
+            }
+            // Round the wall, not through it, and through the waypoint steered at.
+            assert!(path.len() >= 3, "{navigation:?}: {path:?}");
+            for w in path.windows(2) {
+                assert!(
+                    world.obstacles().segment_clear(w[0], w[1], 0.0),
+                    "{navigation:?}: {w:?}"
+                );
+            }
+            if navigation == Navigation::Roadmap {
+                assert_eq!(Some(path[1]), nav.waypoint(a));
+            }
+        }
     }
 
     fn guided_run(navigation: Navigation) -> Vec<Vec2> {
