@@ -142,7 +142,15 @@ struct FlowEntry {
 /// A flow field was needed that does not fit in [`NavConfig::memory_budget`], even after
 /// dropping every field not used in this update.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct OverBudget;
+pub struct OverBudget;
+
+impl std::fmt::Display for OverBudget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a flow field does not fit in the navigation memory budget")
+    }
+}
+
+impl std::error::Error for OverBudget {}
 
 /// Caches built lazily from the world's obstacles, within a memory budget.
 ///

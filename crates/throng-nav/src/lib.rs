@@ -61,6 +61,7 @@ pub mod stall;
 pub use config::NavConfig;
 pub use flow_field::{FlowField, FlowFieldConfig, FlowGrid};
 pub use goal::{direct_velocity, Goal, Navigation, OnArrival};
+pub use guidance::OverBudget;
 pub use navigator::{AgentPlan, NavEvents, Navigator};
 pub use roadmap::{
     Followed, Roadmap, RoadmapConfig, RoadmapField, Sight, Waypoint, WaypointQuery,

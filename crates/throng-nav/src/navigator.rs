@@ -283,6 +283,54 @@ impl Navigator {
         self.states.insert(agent, PlanState::new(plan));
     }
 
+    /// Builds, now, the guidance agents of `radius` (m) navigating by `navigation` will
+    /// need for `goals`: the radius class's roadmap and its shortest paths to each goal, or
+    /// its flow grid and a field per goal (nothing for direct navigation). A level loads
+    /// its guidance this way before play, so that the first update with those goals
+    /// builds nothing; what is built is exactly what the update would have built then, as
+    /// long as the obstacles, and for flow fields the extent of the agents, obstacles and
+    /// goals the grid covers, do not change in between.
+    ///
+    /// [`OverBudget`] when a flow field does not fit in [`NavConfig::memory_budget`] (the
+    /// fields before it are kept).
+    pub fn prepare(
+        &mut self,
+        world: &World,
+        radius: f32,
+        navigation: Navigation,
+        goals: &[Goal],
+    ) -> Result<(), OverBudget> {
+        self.guidance.sync(world.obstacles());
+        self.guidance.note_goals(goals);
+        let (class, class_radius) = self.config.radius_class(radius);
+        for goal in goals {
+            let needs = match navigation {
+                Navigation::Direct => [None, None],
+                Navigation::Roadmap => [
+                    Some(Missing::Roadmap {
+                        class,
+                        radius: class_radius,
+                    }),
+                    Some(Missing::RoadmapField {
+                        class,
+                        target: goal.target(),
+                    }),
+                ],
+                Navigation::FlowField => [
+                    Some(Missing::FlowGrid {
+                        class,
+                        radius: class_radius,
+                    }),
+                    Some(Missing::FlowField { class, goal: *goal }),
+                ],
+            };
+            for missing in needs.into_iter().flatten() {
+                self.guidance.build(world, &self.config, missing)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Forgets the plan of `agent`.
     pub fn remove(&mut self, agent: AgentHandle) {
         self.states.remove(agent);
@@ -770,6 +818,54 @@ mod tests {
         }
         assert!(nav.finished(a), "at {}", world.position(a).unwrap());
         assert_eq!(nav.stalled_count(), 0);
+    }
+
+    #[test]
+    fn prepared_guidance_is_what_the_first_update_would_build() {
+        for navigation in [Navigation::Roadmap, Navigation::FlowField] {
+            let run = |prepare: bool| {
+                let mut world = small_world();
+                world
+                    .add_obstacle(&wall(), throng_core::ObstacleKind::Solid)
+                    .unwrap();
+                let mut nav = Navigator::new();
+                let goals = [
+                    Goal::Point(Vec2::new(10.0, 0.0)),
+                    Goal::Point(Vec2::new(10.0, 3.0)),
+                ];
+                for (k, goal) in goals.iter().enumerate() {
+                    let a = world.add_agent(Vec2::new(0.0, k as f32)).unwrap();
+                    let mut plan = AgentPlan::to_point(goal.target(), 1.2, 0.3);
+                    plan.navigation = navigation;
+                    nav.set_plan(a, plan);
+                }
+                let mut built = 0;
+                if prepare {
+                    nav.prepare(&world, 0.5, navigation, &goals).unwrap();
+                    built = nav.cache_bytes();
+                    assert!(built > 0);
+                }
+                let mut events = NavEvents::default();
+                nav.update(&mut world, &mut events);
+                if prepare {
+                    assert_eq!(
+                        nav.cache_bytes(),
+                        built,
+                        "{navigation:?}: the update built more"
+                    );
+                }
+                for _ in 0..60 {
+                    world.step();
+                    nav.update(&mut world, &mut events);
+                }
+                world
+                    .positions()
+                    .iter()
+                    .map(|p| (p.x.to_bits(), p.y.to_bits()))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(run(true), run(false), "{navigation:?}");
+        }
     }
 
     #[test]
