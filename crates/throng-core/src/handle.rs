@@ -124,6 +124,64 @@ impl HandleMap {
         self.slots[index as usize].dense = dense;
     }
 
+    /// Each slot's generation, and the free slots in the order they will be reused (last
+    /// first): with the live handles, everything the map is.
+    #[cfg(feature = "serde")]
+    pub fn generations_and_free(&self) -> (Vec<u32>, Vec<u32>) {
+        (
+            self.slots.iter().map(|s| s.generation).collect(),
+            self.free.clone(),
+        )
+    }
+
+    /// The map whose slots have `generations`, whose free list is `free`, and whose live
+    /// handles are `live` (the handle of column position `i` is `live[i]`). Refused, with
+    /// the reason, unless every slot is exactly one of live, free or retired (generation
+    /// `u32::MAX`, never reused).
+    #[cfg(feature = "serde")]
+    pub fn from_parts(
+        generations: Vec<u32>,
+        free: Vec<u32>,
+        live: &[AgentHandle],
+    ) -> Result<HandleMap, String> {
+        let mut slots: Vec<Slot> = generations
+            .iter()
+            .map(|&generation| Slot {
+                generation,
+                dense: FREE,
+            })
+            .collect();
+        let mut state = vec![0u8; slots.len()];
+        for (dense, h) in live.iter().enumerate() {
+            let slot = slots
+                .get_mut(h.index as usize)
+                .ok_or_else(|| format!("{h} names slot {} of {}", h.index, generations.len()))?;
+            if slot.generation != h.generation || state[h.index as usize] != 0 {
+                return Err(format!("{h} is not the live handle of its slot"));
+            }
+            slot.dense = dense as u32;
+            state[h.index as usize] = 1;
+        }
+        for &index in &free {
+            match state.get(index as usize) {
+                Some(0) if slots[index as usize].generation != u32::MAX => {
+                    state[index as usize] = 2
+                }
+                _ => {
+                    return Err(format!(
+                        "free slot {index} is live, retired, repeated or missing"
+                    ))
+                }
+            }
+        }
+        if let Some(k) =
+            (0..slots.len()).find(|&k| state[k] == 0 && slots[k].generation != u32::MAX)
+        {
+            return Err(format!("slot {k} is neither live, free nor retired"));
+        }
+        Ok(HandleMap { slots, free })
+    }
+
     /// The handle of a slot that is live.
     pub fn handle_of(&self, index: u32) -> AgentHandle {
         AgentHandle {

@@ -59,6 +59,8 @@ mod pairs;
 mod params;
 mod pipeline;
 mod separation;
+#[cfg(feature = "serde")]
+mod snapshot;
 mod world;
 
 pub use agent_map::AgentMap;

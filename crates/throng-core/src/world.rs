@@ -586,6 +586,62 @@ impl World {
             .collect()
     }
 
+    /// The handle of the agent at column position `i`.
+    #[cfg(feature = "serde")]
+    pub(crate) fn handle_at(&self, i: usize) -> AgentHandle {
+        self.handles.handle_of(self.agents.slot[i])
+    }
+
+    /// The agent handles' slot generations and free list.
+    #[cfg(feature = "serde")]
+    pub(crate) fn handle_parts(&self) -> (Vec<u32>, Vec<u32>) {
+        self.handles.generations_and_free()
+    }
+
+    /// The next insertion number, the step count, and the time base (s, step).
+    #[cfg(feature = "serde")]
+    pub(crate) fn clock_parts(&self) -> (u32, u64, (f64, u64)) {
+        (self.next_seq, self.steps, self.time_base)
+    }
+
+    /// Fills an empty world from a snapshot's parts: `obstacles`, agent `handles` (whose
+    /// live handle of position `i` is agent `i`'s), the agents in column order as
+    /// (position, velocity, preferred velocity, parameters, insertion number, handle slot),
+    /// and the
+    /// clock. Every value is checked as adding the agent would check it.
+    #[cfg(feature = "serde")]
+    pub(crate) fn restore(
+        &mut self,
+        obstacles: ObstacleSet,
+        handles: HandleMap,
+        agents: Vec<(Vec2, Vec2, Vec2, AgentParams, u32, u32)>,
+        (next_seq, steps, time_base): (u32, u64, (f64, u64)),
+    ) -> Result<(), String> {
+        if !(time_base.0.is_finite() && time_base.0 >= 0.0 && time_base.1 <= steps) {
+            return Err(format!(
+                "time base {time_base:?} does not fit {steps} steps"
+            ));
+        }
+        for (i, &(p, v, pref, params, seq, slot)) in agents.iter().enumerate() {
+            let checked = position_ok(p)
+                .and_then(|_| velocity_ok(v, "velocity"))
+                .and_then(|_| velocity_ok(pref, "preferred velocity"))
+                .and_then(|_| params.validate().map_err(AgentError::from));
+            checked.map_err(|e| format!("agents[{i}]: {e}"))?;
+            self.agents.push(p, &params, seq, slot);
+            self.agents.velocity[i] = v;
+            self.agents.pref_velocity[i] = pref;
+        }
+        self.agents.out_of_seq_order = self.agents.seq.windows(2).any(|w| w[0] > w[1]);
+        self.obstacles = obstacles;
+        self.handles = handles;
+        self.next_seq = next_seq;
+        self.steps = steps;
+        self.time_base = time_base;
+        self.index_stale = true;
+        Ok(())
+    }
+
     /// Read access to the columns, for tools that process all agents at once.
     pub fn columns(&self) -> &AgentColumns {
         &self.agents

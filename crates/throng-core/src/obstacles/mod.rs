@@ -94,7 +94,20 @@ fn next_revision() -> u64 {
 /// A handle to one obstacle of a set. It stays valid, whatever is added or removed around
 /// it, until its obstacle is removed; after that it is refused, never aliased to another.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ObstacleHandle(AgentHandle);
+
+impl ObstacleHandle {
+    /// The slot and generation of the handle (for storing it elsewhere).
+    pub const fn into_raw_parts(self) -> (u32, u32) {
+        self.0.into_raw_parts()
+    }
+
+    /// The handle with these raw parts; one that names no obstacle is refused by the set.
+    pub const fn from_raw_parts(index: u32, generation: u32) -> Self {
+        ObstacleHandle(AgentHandle::from_raw_parts(index, generation))
+    }
+}
 
 impl fmt::Display for ObstacleHandle {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -259,6 +272,22 @@ impl ObstacleSet {
         let (kind, range) = &self.polygons[id as usize];
         let (lo, hi) = self.bounds[id as usize];
         (*kind == ObstacleKind::Solid && range.len() >= 3).then(|| Aabb::new(lo, hi))
+    }
+
+    /// Each slot's generation and the free slots of the obstacles' handles (see
+    /// [`HandleMap::generations_and_free`]).
+    #[cfg(feature = "serde")]
+    pub(crate) fn handle_parts(&self) -> (Vec<u32>, Vec<u32>) {
+        self.handles.generations_and_free()
+    }
+
+    /// Gives the obstacles, in order, the handles of `handles` (whose live handle of
+    /// position `i` is obstacle `i`'s), and rebuilds the indexes under them.
+    #[cfg(feature = "serde")]
+    pub(crate) fn restore_handles(&mut self, handles: HandleMap, live: &[AgentHandle]) {
+        self.handles = handles;
+        self.polygon_slot = live.iter().map(|h| h.into_raw_parts().0).collect();
+        self.rebuild_index();
     }
 
     /// Builds both indexes from scratch.
