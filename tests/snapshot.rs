@@ -149,3 +149,122 @@ fn a_snapshot_that_is_not_a_world_is_refused_with_the_reason() {
     let e = broken(&|v| v["time_base"] = serde_json::json!([-1.0, 0]));
     assert!(e.contains("time base"), "{e}");
 }
+
+/// Pillars, roadmap and flow-field agents on patrols, a door that moves at step 60.
+fn navigated() -> (World, throng::nav::Navigator) {
+    use throng::nav::{AgentPlan, Goal, Navigation, Navigator, OnArrival};
+    let mut world = world();
+    let mut nav = Navigator::new();
+    for k in 0..24 {
+        let t = k as f32 / 24.0 * std::f32::consts::TAU;
+        let from = Vec2::new(0.0, 1.5) + 9.0 * Vec2::new(t.cos(), t.sin());
+        let a = world.add_agent(from).unwrap();
+        nav.set_plan(
+            a,
+            AgentPlan {
+                goals: vec![
+                    Goal::Point(Vec2::new(0.0, 3.0) - (from - Vec2::new(0.0, 1.5))),
+                    Goal::Circle {
+                        center: from,
+                        radius: 1.0,
+                    },
+                ],
+                on_arrival: OnArrival::Next,
+                navigation: [
+                    Navigation::Roadmap,
+                    Navigation::FlowField,
+                    Navigation::Direct,
+                ][k % 3],
+                pref_speed: 1.3,
+                goal_radius: 0.5,
+            },
+        );
+    }
+    (world, nav)
+}
+
+fn navigate(world: &mut World, nav: &mut throng::nav::Navigator, from: u64, to: u64) -> String {
+    let mut log = String::new();
+    let mut events = throng::nav::NavEvents::default();
+    for step in from..to {
+        if step == 60 {
+            let middle = world.obstacles().handle_of(1);
+            world
+                .set_obstacle_vertices(
+                    middle,
+                    &[
+                        Vec2::new(0.0, 0.0),
+                        Vec2::new(1.5, 0.0),
+                        Vec2::new(1.5, 2.5),
+                        Vec2::new(0.0, 2.5),
+                    ],
+                )
+                .unwrap();
+        }
+        events.clear();
+        nav.update(world, &mut events);
+        log.push_str(&format!("{events:?}\n"));
+        world.step();
+    }
+    log
+}
+
+#[test]
+fn a_restored_navigator_navigates_on_bitwise_as_if_it_had_never_stopped() {
+    use throng::nav::{Navigator, NavigatorSnapshot};
+    let (mut world, mut nav) = navigated();
+    let mut straight_log = navigate(&mut world, &mut nav, 0, 200);
+    let straight = bits(&world);
+
+    let (mut world, mut nav) = navigated();
+    let mut log = navigate(&mut world, &mut nav, 0, 100);
+    let world_json = serde_json::to_string(&world).unwrap();
+    let nav_json = serde_json::to_string(&nav.snapshot()).unwrap();
+    let world_bin = postcard::to_allocvec(&world).unwrap();
+    let nav_bin = postcard::to_allocvec(&nav.snapshot()).unwrap();
+    assert!(nav_bin.len() < nav_json.len());
+    let restored = [
+        (
+            serde_json::from_str::<World>(&world_json).unwrap(),
+            serde_json::from_str::<NavigatorSnapshot>(&nav_json).unwrap(),
+        ),
+        (
+            postcard::from_bytes::<World>(&world_bin).unwrap(),
+            postcard::from_bytes::<NavigatorSnapshot>(&nav_bin).unwrap(),
+        ),
+    ];
+    straight_log = straight_log.split_off(log.len());
+    log.clear();
+    for (mut world, snapshot) in restored {
+        let mut nav = Navigator::restore(snapshot, &world).unwrap();
+        assert!(nav.cache_bytes() > 0);
+        let resumed_log = navigate(&mut world, &mut nav, 100, 200);
+        assert_eq!(resumed_log, straight_log, "events differ after the restore");
+        assert!(
+            bits(&world) == straight,
+            "trajectories differ after the restore"
+        );
+    }
+}
+
+#[test]
+fn an_impossible_navigator_snapshot_is_refused_with_the_reason() {
+    use throng::nav::{Navigator, NavigatorSnapshot};
+    let (mut world, mut nav) = navigated();
+    navigate(&mut world, &mut nav, 0, 20);
+    let json = serde_json::to_value(nav.snapshot()).unwrap();
+    let refused = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = json.clone();
+        edit(&mut v);
+        let snapshot: NavigatorSnapshot = serde_json::from_value(v).unwrap();
+        Navigator::restore(snapshot, &world).unwrap_err()
+    };
+    let e = refused(&|v| v["states"][0][1]["current"] = 7.into());
+    assert!(e.contains("current goal 7 of 2"), "{e}");
+    let e = refused(&|v| v["states"][0][1]["plan"]["pref_speed"] = (-1.0).into());
+    assert!(e.contains("pref_speed"), "{e}");
+    let e = refused(&|v| v["guidance"]["roadmaps"][0][1] = (-2.0).into());
+    assert!(e.contains("roadmap radius"), "{e}");
+    let e = refused(&|v| v["guidance"]["flows"][0][1]["width"] = 1_000_000_000u64.into());
+    assert!(e.contains("flow grid"), "{e}");
+}

@@ -26,10 +26,35 @@ use rayon::prelude::*;
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        from = "Vec<Option<(u32, T)>>",
+        into = "Vec<Option<(u32, T)>>",
+        bound(
+            serialize = "T: Clone + serde::Serialize",
+            deserialize = "T: serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct AgentMap<T> {
     /// By handle index: the generation the value belongs to, and the value.
     slots: Vec<Option<(u32, T)>>,
     len: usize,
+}
+
+/// Written as its slots alone; the count is recomputed when read.
+impl<T> From<Vec<Option<(u32, T)>>> for AgentMap<T> {
+    fn from(slots: Vec<Option<(u32, T)>>) -> Self {
+        let len = slots.iter().filter(|s| s.is_some()).count();
+        AgentMap { slots, len }
+    }
+}
+
+impl<T> From<AgentMap<T>> for Vec<Option<(u32, T)>> {
+    fn from(map: AgentMap<T>) -> Self {
+        map.slots
+    }
 }
 
 impl<T> Default for AgentMap<T> {

@@ -92,7 +92,67 @@ pub struct FlowSample {
     pub distance: f32,
 }
 
+/// Where a [`FlowGrid`] lies and how fine it is: everything it is built from besides the
+/// obstacles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct FlowGeometry {
+    /// Lower-left corner, m.
+    pub origin: Vec2,
+    /// Cell side, m.
+    pub cell: f32,
+    /// Cells across.
+    pub width: usize,
+    /// Cells up.
+    pub height: usize,
+    /// Agent radius the cells are blocked for, m.
+    pub radius: f32,
+}
+
 impl FlowGrid {
+    /// Where the grid lies and how fine it is.
+    pub fn geometry(&self) -> FlowGeometry {
+        FlowGeometry {
+            origin: self.origin,
+            cell: self.cell,
+            width: self.width,
+            height: self.height,
+            radius: self.radius,
+        }
+    }
+
+    /// The grid of `geometry` over `obstacles`, as [`FlowGrid::new`] built it; refused
+    /// (with the reason) unless its numbers are finite, the cell and the sizes positive,
+    /// and it has at most `max_cells` cells.
+    pub fn from_geometry(
+        obstacles: &ObstacleSet,
+        geometry: FlowGeometry,
+        max_cells: usize,
+    ) -> Result<Self, String> {
+        let FlowGeometry {
+            origin,
+            cell,
+            width,
+            height,
+            radius,
+        } = geometry;
+        let fine = origin.is_finite()
+            && cell.is_finite()
+            && cell > 0.0
+            && radius.is_finite()
+            && radius >= 0.0
+            && width >= 1
+            && height >= 1
+            && width.checked_mul(height).is_some_and(|n| n <= max_cells);
+        if !fine {
+            return Err(format!(
+                "flow grid {geometry:?} is not a grid of at most {max_cells} cells"
+            ));
+        }
+        Ok(Self::build(obstacles, geometry))
+    }
+
     /// Heap memory a grid of `cells` cells holds, bytes.
     pub fn bytes_for(cells: usize) -> usize {
         cells.saturating_mul(std::mem::size_of::<bool>())
@@ -114,8 +174,27 @@ impl FlowGrid {
         let size = (max - min).max(Vec2::splat(cell));
         let width = (size.x / cell).ceil().max(1.0) as usize;
         let height = (size.y / cell).ceil().max(1.0) as usize;
-        let mut grid = FlowGrid {
+        let geometry = FlowGeometry {
             origin: min,
+            cell,
+            width,
+            height,
+            radius,
+        };
+        Self::build(obstacles, geometry)
+    }
+
+    /// The grid of `geometry`, its cells blocked for `obstacles`.
+    fn build(obstacles: &ObstacleSet, geometry: FlowGeometry) -> Self {
+        let FlowGeometry {
+            origin,
+            cell,
+            width,
+            height,
+            radius,
+        } = geometry;
+        let mut grid = FlowGrid {
+            origin,
             cell,
             width,
             height,

@@ -20,6 +20,27 @@ use throng_core::World;
 struct GoalKey([u32; 5]);
 
 impl GoalKey {
+    /// The goal this is the key of; `None` for a key of no goal.
+    #[cfg(feature = "serde")]
+    fn goal(&self) -> Option<Goal> {
+        let f = f32::from_bits;
+        let [kind, a, b, c, d] = self.0;
+        let goal = match kind {
+            0 => Goal::Point(Vec2::new(f(a), f(b))),
+            1 => Goal::Circle {
+                center: Vec2::new(f(a), f(b)),
+                radius: f(c),
+            },
+            2 => Goal::Rect {
+                min: Vec2::new(f(a), f(b)),
+                max: Vec2::new(f(c), f(d)),
+            },
+            _ => return None,
+        };
+        let (lo, hi) = goal.bounds();
+        (lo.is_finite() && hi.is_finite() && GoalKey::of(&goal) == *self).then_some(goal)
+    }
+
     fn of(goal: &Goal) -> Self {
         let b = f32::to_bits;
         GoalKey(match *goal {
@@ -176,6 +197,114 @@ pub(crate) struct Guidance {
     peak_bytes: usize,
     /// Navigator updates begun so far.
     tick: u64,
+}
+
+/// What a snapshot keeps of the guidance: which roadmaps, grids and fields were built
+/// (and when each field was last used), not the caches themselves, which are rebuilt bit
+/// for bit from the obstacles.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct GuidanceData {
+    epoch: u64,
+    tick: u64,
+    goal_bounds: Option<(Vec2, Vec2)>,
+    peak_bytes: usize,
+    /// Per radius class: the roadmap's radius (m), and its fields.
+    roadmaps: Vec<(u32, f32, FieldUses)>,
+    /// Per radius class: the flow grid, and its fields.
+    flows: Vec<(u32, crate::flow_field::FlowGeometry, FieldUses)>,
+}
+
+/// Cached fields: each one's goal key and the update that last used it.
+#[cfg(feature = "serde")]
+type FieldUses = Vec<([u32; 5], u64)>;
+
+#[cfg(feature = "serde")]
+impl Guidance {
+    /// What a snapshot keeps.
+    pub fn data(&self) -> GuidanceData {
+        let uses =
+            |fields: Vec<(&GoalKey, u64)>| fields.into_iter().map(|(k, u)| (k.0, u)).collect();
+        GuidanceData {
+            epoch: self.epoch,
+            tick: self.tick,
+            goal_bounds: self.goal_bounds,
+            peak_bytes: self.peak_bytes,
+            roadmaps: self
+                .roadmaps
+                .iter()
+                .map(|(&c, e)| {
+                    let fields = e.fields.iter().map(|(k, f)| (k, f.last_used())).collect();
+                    (c, e.map.radius(), uses(fields))
+                })
+                .collect(),
+            flows: self
+                .flows
+                .iter()
+                .map(|(&c, e)| {
+                    let fields = e.fields.iter().map(|(k, f)| (k, f.last_used())).collect();
+                    (c, e.grid.geometry(), uses(fields))
+                })
+                .collect(),
+        }
+    }
+
+    /// The guidance `data` describes, rebuilt over `world`'s obstacles with `config`;
+    /// refused, with the reason, if it names impossible roadmaps, grids or goals, or grids
+    /// larger than the memory budget.
+    pub fn restore(data: GuidanceData, world: &World, config: &NavConfig) -> Result<Self, String> {
+        let obstacles = world.obstacles();
+        let mut g = Guidance {
+            seen: obstacles.revision(),
+            epoch: data.epoch,
+            tick: data.tick,
+            goal_bounds: data.goal_bounds,
+            peak_bytes: data.peak_bytes,
+            ..Guidance::default()
+        };
+        let goal_of = |key: [u32; 5]| {
+            GoalKey(key)
+                .goal()
+                .ok_or_else(|| format!("guidance names an impossible goal {key:?}"))
+        };
+        for (class, radius, fields) in data.roadmaps {
+            if !(radius.is_finite() && radius > 0.0 && radius <= 1e3) {
+                return Err(format!("roadmap radius {radius} is out of range"));
+            }
+            let map = Roadmap::build(obstacles, radius, config.roadmap.margin);
+            g.bytes += map.bytes();
+            let mut entry = RoadmapEntry {
+                map,
+                fields: BTreeMap::new(),
+            };
+            for (key, used) in fields {
+                let Goal::Point(target) = goal_of(key)? else {
+                    return Err(format!("a roadmap field's goal {key:?} is not a point"));
+                };
+                let field = entry.map.field(obstacles, target);
+                g.bytes += field.bytes();
+                entry.fields.insert(GoalKey(key), Cached::new(field, used));
+            }
+            g.roadmaps.insert(class, entry);
+        }
+        for (class, geometry, fields) in data.flows {
+            let grid = FlowGrid::from_geometry(obstacles, geometry, config.memory_budget)?;
+            g.bytes += grid.bytes();
+            let mut entry = FlowEntry {
+                grid,
+                fields: BTreeMap::new(),
+            };
+            for (key, used) in fields {
+                let field = FlowField::new(&entry.grid, &goal_of(key)?);
+                g.bytes += field.bytes();
+                entry.fields.insert(GoalKey(key), Cached::new(field, used));
+            }
+            g.flows.insert(class, entry);
+        }
+        g.peak_bytes = g.peak_bytes.max(g.bytes);
+        Ok(g)
+    }
 }
 
 impl Guidance {

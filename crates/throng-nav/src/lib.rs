@@ -56,10 +56,12 @@ pub mod goal;
 mod guidance;
 pub mod navigator;
 pub mod roadmap;
+#[cfg(feature = "serde")]
+mod snapshot;
 pub mod stall;
 
 pub use config::NavConfig;
-pub use flow_field::{FlowField, FlowFieldConfig, FlowGrid};
+pub use flow_field::{FlowField, FlowFieldConfig, FlowGeometry, FlowGrid};
 pub use goal::{direct_velocity, Goal, Navigation, OnArrival};
 pub use guidance::OverBudget;
 pub use navigator::{AgentPlan, NavEvents, Navigator};
@@ -67,4 +69,6 @@ pub use roadmap::{
     Followed, Roadmap, RoadmapConfig, RoadmapField, Sight, Waypoint, WaypointQuery,
     WaypointScratch, TO_GOAL,
 };
+#[cfg(feature = "serde")]
+pub use snapshot::NavigatorSnapshot;
 pub use stall::{StallConfig, StallTracker};

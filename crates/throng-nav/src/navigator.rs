@@ -32,6 +32,8 @@ use throng_core::{AgentHandle, AgentMap, World};
 
 /// Where one agent is going and how.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct AgentPlan {
     /// Goals visited in order. Intermediate goals are passed through; `on_arrival` applies
     /// to the last one. An empty sequence means the agent stands still.
@@ -60,7 +62,9 @@ impl AgentPlan {
 }
 
 #[derive(Clone, Debug)]
-struct PlanState {
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub(crate) struct PlanState {
     plan: AgentPlan,
     /// Index of the current goal in `plan.goals`.
     current: usize,
@@ -71,6 +75,7 @@ struct PlanState {
     /// Whether the agent has ever stalled.
     ever_stalled: bool,
     /// Until when a stalled roadmap or flow-field agent's re-plan lasts, s of simulated time.
+    #[cfg_attr(feature = "serde", serde(with = "crate::snapshot::never"))]
     detour_until: f64,
     /// The roadmap node a stalled roadmap agent avoids until `detour_until`.
     avoid: Option<u32>,
@@ -83,19 +88,24 @@ struct PlanState {
     /// of that roadmap.
     follow: Option<(Sight, u64)>,
     /// When it next looks at every roadmap node instead of following its path, s.
+    #[cfg_attr(feature = "serde", serde(with = "crate::snapshot::never"))]
     look_at: f64,
     /// Who the agent is in this update (none when it stands still or has left).
+    #[cfg_attr(feature = "serde", serde(skip))]
     query: Option<AgentQuery>,
     /// Its radius in this update, m.
+    #[cfg_attr(feature = "serde", serde(skip))]
     radius: f32,
     /// What this update decided for it.
+    #[cfg_attr(feature = "serde", serde(skip))]
     outcome: Outcome,
 }
 
 /// What an update decided for one agent.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 enum Outcome {
     /// Nothing yet: its steering is still to be found.
+    #[default]
     Pending,
     /// It waits for guidance that is being built.
     Needs(Missing),
@@ -217,6 +227,66 @@ pub struct Navigator {
     stalled_total: usize,
     /// Agents switched from flow fields to the roadmap by the memory budget.
     over_budget_total: usize,
+}
+
+#[cfg(feature = "serde")]
+impl Navigator {
+    /// The settings, plans, figures and guidance, for a snapshot.
+    pub(crate) fn parts(&self) -> (&NavConfig, &AgentMap<PlanState>, usize, usize, &Guidance) {
+        (
+            &self.config,
+            &self.states,
+            self.stalled_total,
+            self.over_budget_total,
+            &self.guidance,
+        )
+    }
+
+    /// The navigator of a snapshot's parts.
+    pub(crate) fn from_parts(
+        config: NavConfig,
+        states: AgentMap<PlanState>,
+        stalled_total: usize,
+        over_budget_total: usize,
+        guidance: Guidance,
+    ) -> Self {
+        Navigator {
+            states,
+            gone: Vec::new(),
+            config,
+            guidance,
+            stalled_total,
+            over_budget_total,
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl PlanState {
+    /// Why this state could not be an agent's, if it could not.
+    pub(crate) fn check(&self) -> Result<(), String> {
+        let plan = &self.plan;
+        for (k, goal) in plan.goals.iter().enumerate() {
+            let (lo, hi) = goal.bounds();
+            if !(lo.is_finite() && hi.is_finite()) {
+                return Err(format!("goal {k} is not finite"));
+            }
+        }
+        if self.current > plan.goals.len() || (self.current == plan.goals.len() && self.current > 0)
+        {
+            return Err(format!(
+                "current goal {} of {}",
+                self.current,
+                plan.goals.len()
+            ));
+        }
+        let speed_ok = plan.pref_speed.is_finite() && plan.pref_speed >= 0.0;
+        let radius_ok = plan.goal_radius.is_finite() && plan.goal_radius >= 0.0;
+        if !(speed_ok && radius_ok) {
+            return Err("pref_speed and goal_radius must be finite and not negative".into());
+        }
+        Ok(())
+    }
 }
 
 impl Navigator {

@@ -42,8 +42,11 @@ impl Default for StallConfig {
 
 /// One agent's progress window.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct StallTracker {
     /// Remaining distance when the window opened, m (NaN before the first observation).
+    #[cfg_attr(feature = "serde", serde(with = "crate::snapshot::unknown"))]
     start_distance: f32,
     /// Simulated time when the window opened, s.
     start_time: f64,
