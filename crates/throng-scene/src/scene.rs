@@ -9,7 +9,8 @@ use throng_core::{AgentParams, ObstacleKind};
 use throng_nav::{AgentPlan, Goal};
 
 /// A loaded, validated scene.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Scene {
     /// The scene's name: the file stem (`circle` for `scenes/circle.toml`).
     pub name: String,
@@ -33,7 +34,8 @@ pub struct Scene {
 }
 
 /// The `[simulation]` table.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Simulation {
     /// Simulated time per step, s. Default 0.25 (RVO2's examples).
     pub time_step: f32,
@@ -90,7 +92,8 @@ pub enum Stop {
 }
 
 /// One agent present at the start.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AgentSpec {
     /// The agent's id: its index in [`Scene::agents`].
     pub id: u32,
@@ -104,7 +107,8 @@ pub struct AgentSpec {
 }
 
 /// One static obstacle.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ObstacleSpec {
     /// The polygon's vertices, m: counter-clockwise for [`ObstacleKind::Solid`], clockwise
     /// for [`ObstacleKind::Boundary`] (checked).
@@ -114,7 +118,8 @@ pub struct ObstacleSpec {
 }
 
 /// A source of agents during the run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SpawnerSpec {
     /// Where new agents appear: a [`Goal::Circle`] or [`Goal::Rect`] region, m (scene
     /// files give one of these; an imported SteerSuite emitter gives the [`Goal::Point`]
@@ -133,7 +138,8 @@ pub struct SpawnerSpec {
 }
 
 /// When a spawner adds its agents.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Release {
     /// This many agents per second of simulated time, 1/s (> 0), the first at the
     /// spawner's start time.
@@ -145,7 +151,8 @@ pub enum Release {
 }
 
 /// The agents one generator produced.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GroupSummary {
     /// The generator: `circle`, `grid`, `random`, or `agentRegion` for SteerSuite files.
     pub kind: String,

@@ -1,11 +1,12 @@
 //! Turning a [`Scene`] into a running [`World`] and [`Navigator`], and describing it.
 
 use crate::error::SceneError;
+use crate::limits::WORLD_EXTENT;
 use crate::scene::{Scene, Stop};
 use crate::validate::num;
 use throng_core::glam::Vec2;
 use throng_core::{AgentHandle, ObstacleKind, StepParams, World};
-use throng_nav::{Goal, NavConfig, Navigator, RoadmapConfig};
+use throng_nav::{AgentPlan, Goal, NavConfig, Navigator, RoadmapConfig};
 
 impl Scene {
     /// A world stepping by `simulation.time_step` (in RVO2-compatible mode when
@@ -42,6 +43,7 @@ impl Scene {
             ..NavConfig::default()
         });
         for a in &self.agents {
+            plan_ok(&a.plan).map_err(|m| err(format!("agent {}", a.id), m))?;
             let handle = world
                 .add_agent_with(a.position, &a.params)
                 .map_err(|e| err(format!("agent {}", a.id), e.to_string()))?;
@@ -159,4 +161,24 @@ impl Scene {
         }
         text
     }
+}
+
+/// Why a plan could not have come from a scene file, if it could not: a goal beyond the
+/// world's extent, or a speed or goal radius out of range. (A parsed scene's plans always
+/// pass; one read back from a snapshot is checked here, where the world is built.)
+fn plan_ok(plan: &AgentPlan) -> Result<(), String> {
+    for (k, goal) in plan.goals.iter().enumerate() {
+        let (lo, hi) = goal.bounds();
+        let inside = |v: Vec2| v.is_finite() && v.abs().max_element() <= WORLD_EXTENT;
+        if !(inside(lo) && inside(hi)) {
+            return Err(format!("goal {k} lies beyond ±{WORLD_EXTENT} m"));
+        }
+    }
+    if !throng_core::limits::SPEED.contains(&plan.pref_speed) {
+        return Err(format!("pref_speed {} is out of range", plan.pref_speed));
+    }
+    if !(plan.goal_radius.is_finite() && (0.0..=WORLD_EXTENT).contains(&plan.goal_radius)) {
+        return Err(format!("goal_radius {} is out of range", plan.goal_radius));
+    }
+    Ok(())
 }
