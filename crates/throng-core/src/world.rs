@@ -143,6 +143,9 @@ pub struct World {
     /// Whether agents were added, removed or moved since the grid last indexed them (the
     /// grid then no longer answers [`World::agents_within`]).
     index_stale: bool,
+    /// The neighbour index of the agents as they are now, built by the first query that
+    /// needs it after a change or a step, so that queries between steps share one build.
+    query_index: std::sync::OnceLock<Grid>,
     /// The simulated time and the step count when the time step last changed: the time is
     /// that plus the steps since at the current time step, exact whatever came before.
     time_base: (f64, u64),
@@ -169,6 +172,7 @@ impl World {
             next_seq: 0,
             steps: 0,
             index_stale: true,
+            query_index: std::sync::OnceLock::new(),
             time_base: (0.0, 0),
         })
     }
@@ -232,7 +236,7 @@ impl World {
         self.next_seq += 1;
         self.agents
             .push(position, params, seq, handle.into_raw_parts().0);
-        self.index_stale = true;
+        self.agents_changed();
         Ok(handle)
     }
 
@@ -253,7 +257,7 @@ impl World {
         if let Some(moved) = self.agents.swap_remove(dense) {
             self.handles.relocate(moved, dense as u32);
         }
-        self.index_stale = true;
+        self.agents_changed();
         Ok(())
     }
 
@@ -282,7 +286,7 @@ impl World {
         position_ok(position)?;
         let i = self.handles.get(handle)?;
         self.agents.position[i] = position;
-        self.index_stale = true;
+        self.agents_changed();
         Ok(())
     }
 
@@ -330,6 +334,7 @@ impl World {
         params.validate()?;
         let i = self.handles.get(handle)?;
         self.agents.set_params(i, params);
+        self.agents_changed();
         Ok(())
     }
 
@@ -349,6 +354,7 @@ impl World {
         };
         params.validate()?;
         self.agents.set_params(i, &params);
+        self.agents_changed();
         Ok(())
     }
 
@@ -374,6 +380,7 @@ impl World {
             ..self.agents.params[i]
         };
         self.agents.set_params(i, &params);
+        self.agents_changed();
         Ok(())
     }
 
@@ -522,19 +529,23 @@ impl World {
         );
         self.steps += 1;
         self.index_stale = false;
+        self.query_index = std::sync::OnceLock::new();
     }
 
-    /// The agent neighbours that the next step will consider for `handle`, nearest first.
-    pub fn agent_neighbors(
-        &mut self,
-        handle: AgentHandle,
-    ) -> Result<Vec<AgentHandle>, NoSuchAgent> {
+    /// The agent neighbours that the next step will consider for `handle`, nearest first,
+    /// on a read-only world. The first query after a change or a step indexes the agents
+    /// (as the step does); later queries until the next change share that index.
+    pub fn agent_neighbors(&self, handle: AgentHandle) -> Result<Vec<AgentHandle>, NoSuchAgent> {
         let i = self.handles.get(handle)?;
-        pipeline::rebuild_index(&self.agents, &mut self.grid);
-        let e = self.grid.entry_of_agent()[i] as usize;
+        let grid = self.query_index.get_or_init(|| {
+            let mut grid = Grid::new();
+            pipeline::rebuild_index(&self.agents, &mut grid);
+            grid
+        });
+        let e = grid.entry_of_agent()[i] as usize;
         let mut scratch = Scratch::default();
-        pipeline::find_neighbors(&self.agents, &self.obstacles, &self.grid, e, &mut scratch);
-        let agent_of_entry = self.grid.agent_of_entry();
+        pipeline::find_neighbors(&self.agents, &self.obstacles, grid, e, &mut scratch);
+        let agent_of_entry = grid.agent_of_entry();
         Ok(scratch
             .agent_neighbors
             .iter()
@@ -543,6 +554,12 @@ impl World {
                 self.handles.handle_of(self.agents.slot[j])
             })
             .collect())
+    }
+
+    /// Marks the neighbour indexes stale: agents were added, removed, moved or changed.
+    fn agents_changed(&mut self) {
+        self.index_stale = true;
+        self.query_index = std::sync::OnceLock::new();
     }
 
     /// The agents whose centres lie within `radius` (m) of `center`, nearest first (ties in
@@ -638,7 +655,7 @@ impl World {
         self.next_seq = next_seq;
         self.steps = steps;
         self.time_base = time_base;
-        self.index_stale = true;
+        self.agents_changed();
         Ok(())
     }
 

@@ -187,3 +187,40 @@ fn agents_within_a_disc_are_found_from_the_index_and_without_it_alike() {
     }
     assert!(w.agents_within(Vec2::ZERO, 7.0).contains(&extra));
 }
+
+#[test]
+fn neighbours_on_a_read_only_world_are_the_nearest_in_range_and_follow_every_change() {
+    let mut world = World::default();
+    let handles = lattice(&mut world);
+    for (k, &h) in handles.iter().enumerate() {
+        let v = Vec2::new((k % 3) as f32 - 1.0, (k % 5) as f32 * 0.3 - 0.6);
+        world.set_pref_velocity(h, v).unwrap();
+    }
+    world.step();
+    let params = world.agent_params(handles[0]).unwrap();
+    // The nearest within the neighbour distance (squared, as the search compares), up to
+    // max_neighbors, ties in the order agents were added: from the positions alone.
+    let expected = |world: &World, of: AgentHandle| {
+        let p = world.position(of).unwrap();
+        let mut near: Vec<(f32, usize, AgentHandle)> = world
+            .handles()
+            .enumerate()
+            .filter(|&(_, h)| h != of)
+            .map(|(k, h)| (world.position(h).unwrap().distance_squared(p), k, h))
+            .filter(|&(d, _, _)| d < params.neighbor_dist * params.neighbor_dist)
+            .collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        near.truncate(params.max_neighbors as usize);
+        near.into_iter().map(|(_, _, h)| h).collect::<Vec<_>>()
+    };
+    let frozen: &World = &world;
+    for &h in handles.iter().step_by(7) {
+        assert_eq!(frozen.agent_neighbors(h).unwrap(), expected(frozen, h), "{h}");
+    }
+    // A move between queries is seen by the next query.
+    let far = Vec2::new(500.0, 500.0);
+    world.set_position(handles[1], far).unwrap();
+    world.set_position(handles[2], far + Vec2::X).unwrap();
+    assert_eq!(world.agent_neighbors(handles[1]).unwrap(), [handles[2]]);
+    assert_eq!(world.agent_neighbors(handles[0]).unwrap(), expected(&world, handles[0]));
+}
