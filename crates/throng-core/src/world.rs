@@ -36,6 +36,12 @@ pub enum AgentError {
         /// The agent.
         handle: AgentHandle,
     },
+    /// The position given for a new agent is inside a solid obstacle, or outside a
+    /// boundary ([`ObstacleSet::contains_point`]): the step could never get it out.
+    InsideObstacle {
+        /// The position, m.
+        position: Vec2,
+    },
     /// Values for agents `first..first + len` (in the order of [`World::handles`]) were given,
     /// but the world has fewer.
     BeyondLast {
@@ -53,6 +59,11 @@ impl fmt::Display for AgentError {
         match self {
             AgentError::NoSuchAgent(e) => e.fmt(f),
             AgentError::Param(e) => e.fmt(f),
+            AgentError::InsideObstacle { position } => write!(
+                f,
+                "position ({}, {}) is inside a solid obstacle or outside a boundary",
+                position.x, position.y
+            ),
             AgentError::NonFinite { what } => {
                 write!(
                     f,
@@ -214,13 +225,31 @@ impl World {
     }
 
     /// Adds an agent at `position` (m) with the world's default parameters, at rest.
+    /// Refused ([`AgentError::InsideObstacle`]) inside a solid obstacle or outside a
+    /// boundary.
     pub fn add_agent(&mut self, position: Vec2) -> Result<AgentHandle, AgentError> {
         let defaults = self.defaults;
         self.add_agent_with(position, &defaults)
     }
 
-    /// Adds an agent at `position` (m) with its own parameters, at rest.
+    /// Adds an agent at `position` (m) with its own parameters, at rest. Refused
+    /// ([`AgentError::InsideObstacle`]) inside a solid obstacle or outside a boundary.
     pub fn add_agent_with(
+        &mut self,
+        position: Vec2,
+        params: &AgentParams,
+    ) -> Result<AgentHandle, AgentError> {
+        if self.obstacles.contains_point(position) {
+            return Err(AgentError::InsideObstacle { position });
+        }
+        self.add_agent_anywhere(position, params)
+    }
+
+    /// [`World::add_agent_with`] without the obstacle check: the agent may start inside a
+    /// solid obstacle or outside a boundary, where the step keeps it. Only for imported
+    /// cases that start agents there on purpose (SteerSuite's `polygons1.xml` does; the
+    /// scene layer reports it in its warnings).
+    pub fn add_agent_anywhere(
         &mut self,
         position: Vec2,
         params: &AgentParams,

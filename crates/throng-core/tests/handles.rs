@@ -215,12 +215,48 @@ fn neighbours_on_a_read_only_world_are_the_nearest_in_range_and_follow_every_cha
     };
     let frozen: &World = &world;
     for &h in handles.iter().step_by(7) {
-        assert_eq!(frozen.agent_neighbors(h).unwrap(), expected(frozen, h), "{h}");
+        assert_eq!(
+            frozen.agent_neighbors(h).unwrap(),
+            expected(frozen, h),
+            "{h}"
+        );
     }
     // A move between queries is seen by the next query.
     let far = Vec2::new(500.0, 500.0);
     world.set_position(handles[1], far).unwrap();
     world.set_position(handles[2], far + Vec2::X).unwrap();
     assert_eq!(world.agent_neighbors(handles[1]).unwrap(), [handles[2]]);
-    assert_eq!(world.agent_neighbors(handles[0]).unwrap(), expected(&world, handles[0]));
+    assert_eq!(
+        world.agent_neighbors(handles[0]).unwrap(),
+        expected(&world, handles[0])
+    );
+}
+
+#[test]
+fn an_agent_inside_a_solid_or_outside_a_boundary_is_refused() {
+    use throng_core::ObstacleKind;
+    let mut world = World::default();
+    let square = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(2.0, 0.0),
+        Vec2::new(2.0, 2.0),
+        Vec2::new(0.0, 2.0),
+    ];
+    world.add_obstacle(&square, ObstacleKind::Solid).unwrap();
+    let room = [
+        Vec2::new(-10.0, -10.0),
+        Vec2::new(-10.0, 10.0),
+        Vec2::new(10.0, 10.0),
+        Vec2::new(10.0, -10.0),
+    ];
+    world.add_obstacle(&room, ObstacleKind::Boundary).unwrap();
+    for p in [Vec2::new(1.0, 1.0), Vec2::new(20.0, 0.0)] {
+        assert_eq!(
+            world.add_agent(p),
+            Err(AgentError::InsideObstacle { position: p })
+        );
+    }
+    assert!(world.is_empty());
+    assert!(world.add_agent(Vec2::new(5.0, 5.0)).is_ok());
+    assert!(world.add_agent(Vec2::new(3.0, 1.0)).is_ok());
 }

@@ -136,7 +136,8 @@ proptest! {
             let _ = world.add_obstacle(&vertices, ObstacleKind::Solid);
         }
         for a in &agents {
-            world.add_agent_with(a.position + offset, &a.params).unwrap();
+            // Anywhere, even inside an obstacle: the step must cope with a teleport there.
+            world.add_agent_anywhere(a.position + offset, &a.params).unwrap();
         }
         let prefs: Vec<Vec2> = agents.iter().map(|a| a.pref).collect();
         let one = run(&world, 1, &prefs);

@@ -44,9 +44,14 @@ impl Scene {
         });
         for a in &self.agents {
             plan_ok(&a.plan).map_err(|m| err(format!("agent {}", a.id), m))?;
-            let handle = world
-                .add_agent_with(a.position, &a.params)
-                .map_err(|e| err(format!("agent {}", a.id), e.to_string()))?;
+            // A scene that allows overlaps (SteerSuite's) may start an agent inside an
+            // obstacle, which its warnings report.
+            let added = if self.simulation.allow_overlap {
+                world.add_agent_anywhere(a.position, &a.params)
+            } else {
+                world.add_agent_with(a.position, &a.params)
+            };
+            let handle = added.map_err(|e| err(format!("agent {}", a.id), e.to_string()))?;
             navigator.set_plan(handle, a.plan.clone());
             handles.push(handle);
         }
