@@ -42,6 +42,77 @@
 //! # }
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! # Live levels
+//!
+//! A game's level changes while the crowd walks: doors close, visitors arrive and leave,
+//! a player pushes through. `examples/live_level.rs` is such a level (`cargo run --release
+//! --example live_level`); its parts, in the order a frame uses them:
+//!
+//! - **Obstacles are objects.** [`World::add_obstacle`] returns an
+//!   [`ObstacleHandle`](core::ObstacleHandle); [`World::set_obstacle_vertices`] moves a
+//!   door and [`World::remove_obstacle`] removes it, at the cost of the change (see
+//!   BENCHMARKS.md). The navigator sees every change through the obstacles' revision and
+//!   rebuilds its roadmaps and fields on its next update; agents re-route.
+//! - **Spawning and despawning.** Add agents whenever you like and give each a plan; an
+//!   [`OnArrival::Remove`](nav::OnArrival::Remove) plan leaves the world at its goal.
+//! - **A player the crowd gives way to.** An agent with [`AgentParams::locked`] never
+//!   yields: it walks its preferred velocity exactly, and everyone else takes all of the
+//!   avoidance.
+//! - **Events, not polling.** [`Navigator::update`](nav::Navigator::update) fills
+//!   [`NavEvents`](nav::NavEvents): goals reached, arrivals, removals, stalls, each with
+//!   its step.
+//! - **Navigation that keeps up.** The update steers agents in parallel and follows each
+//!   agent's path between looks; [`Navigator::prepare`](nav::Navigator::prepare) builds a
+//!   level's guidance before play, and [`Navigator::path`](nav::Navigator::path) gives an
+//!   agent's path for debug drawing.
+//! - **Save and load.** A [`World`] serializes with serde, and so does a
+//!   [`Navigator::snapshot`](nav::Navigator::snapshot); restoring both and going on is
+//!   bitwise the run that never stopped.
+//!
+//! ```
+//! use throng::core::{ObstacleKind, StepParams};
+//! use throng::nav::{AgentPlan, Goal, NavEvents, Navigation, Navigator, OnArrival};
+//! use throng::prelude::*;
+//!
+//! let mut world = World::new(StepParams { time_step: 0.1, ..StepParams::default() })?;
+//! let square = |x: f32| [
+//!     Vec2::new(x, -1.0), Vec2::new(x + 1.0, -1.0), Vec2::new(x + 1.0, 1.0), Vec2::new(x, 1.0),
+//! ];
+//! let door = world.add_obstacle(&square(4.0), ObstacleKind::Solid)?;
+//! let mut nav = Navigator::new();
+//! let visitor = world.add_agent(Vec2::ZERO)?;
+//! let mut plan = AgentPlan::to_point(Vec2::new(10.0, 0.0), 1.3, 0.5);
+//! plan.navigation = Navigation::Roadmap;
+//! plan.on_arrival = OnArrival::Remove;
+//! nav.set_plan(visitor, plan);
+//! let player = world.add_agent_with(
+//!     Vec2::new(8.0, -3.0),
+//!     &AgentParams { locked: true, ..*world.agent_defaults() },
+//! )?;
+//! let mut events = NavEvents::default();
+//! let mut saved = None;
+//! for frame in 0..400 {
+//!     if frame == 50 {
+//!         world.set_obstacle_vertices(door, &square(6.0))?; // the door moves
+//!     }
+//!     if frame == 100 {
+//!         saved = Some((serde_json::to_string(&world)?, serde_json::to_string(&nav.snapshot())?));
+//!     }
+//!     world.set_pref_velocity(player, Vec2::new(0.0, 0.5))?;
+//!     events.clear();
+//!     nav.update(&mut world, &mut events);
+//!     if events.removed.contains(&visitor) {
+//!         break; // it reached the goal and left
+//!     }
+//!     world.step();
+//! }
+//! assert!(!world.contains(visitor));
+//! let (w, n) = saved.unwrap();
+//! let restored: World = serde_json::from_str(&w)?;
+//! let _nav = Navigator::restore(serde_json::from_str(&n)?, &restored)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 #![warn(missing_docs)]
 
