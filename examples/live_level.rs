@@ -100,12 +100,12 @@ fn frame(level: &mut Level, frame: u64) -> Result<NavEvents, Box<dyn std::error:
         door: door_handle,
         player,
     } = level;
-    if frame % DOOR_PERIOD == 0 {
+    if frame.is_multiple_of(DOOR_PERIOD) {
         let open = (frame / DOOR_PERIOD) % 2 == 1;
         world.set_obstacle_vertices(*door_handle, &door(open))?;
     }
     // A visitor every second at the west entrance, heading for the east exit.
-    if frame % 10 == 0 {
+    if frame.is_multiple_of(10) {
         let y = ((frame / 10) % 7) as f32 - 3.0;
         let visitor = world.add_agent(Vec2::new(-11.0, y))?;
         nav.set_plan(
@@ -169,7 +169,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 events.removed.len()
             );
         }
-        if f % DOOR_PERIOD == 0 {
+        if f.is_multiple_of(DOOR_PERIOD) {
             let open = (f / DOOR_PERIOD) % 2 == 1;
             println!(
                 "step {f}: the door {}",
