@@ -124,7 +124,11 @@ fn frame(level: &mut Level, frame: u64) -> Result<NavEvents, Box<dyn std::error:
     }
     // The player walks a north–south patrol east of the wall, whatever is in its way.
     let t = frame as f32 * 0.1;
-    let heading = if (t / 8.0) as u64 % 2 == 0 { -1.0 } else { 1.0 };
+    let heading = if ((t / 8.0) as u64).is_multiple_of(2) {
+        -1.0
+    } else {
+        1.0
+    };
     world.set_pref_velocity(*player, Vec2::new(0.0, heading))?;
     let mut events = NavEvents::default();
     nav.update(world, &mut events);
