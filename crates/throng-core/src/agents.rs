@@ -55,6 +55,8 @@ pub(crate) struct ParamSummary {
     pub fastest: f32,
     /// Whether any agent uses layers other than the defaults.
     pub uses_layers: bool,
+    /// Whether any agent is kinematic.
+    pub any_kinematic: bool,
 }
 
 impl AgentColumns {
@@ -164,6 +166,7 @@ impl AgentColumns {
                 widest_radius: s.widest_radius.max(p.radius),
                 fastest: s.fastest.max(p.max_speed),
                 uses_layers: s.uses_layers || !p.default_layers(),
+                any_kinematic: s.any_kinematic || p.kinematic,
             })
     }
 }

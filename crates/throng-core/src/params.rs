@@ -44,6 +44,16 @@ macro_rules! agent_param_fields {
             /// a locked agent out of walls is the game's business. For a player or a
             /// vehicle the game drives; with a zero velocity, a paused agent. Default false.
             locked: bool = false, false..=true, "";
+            /// Kinematic: the game sets the agent's position and velocity every frame, and
+            /// the step neither moves it nor changes its velocity; the agents round it avoid
+            /// it as a locked one (taking all of the avoidance), from the velocity the game
+            /// gave it. Default false.
+            kinematic: bool = false, false..=true, "";
+            /// Paused: the agent stands still whatever its preferred velocity (its velocity
+            /// is zero after a step), and the agents round it avoid it as a static one,
+            /// taking all of the avoidance. Its plan and preferred velocity are kept for when
+            /// it resumes. Default false.
+            paused: bool = false, false..=true, "";
         }
     };
 }
@@ -108,6 +118,13 @@ macro_rules! define_agent_params {
         }
 
         impl AgentParams {
+    /// Whether the step does not solve this agent's velocity: it is locked, kinematic or
+    /// paused, avoids nobody, and its partners take all of the avoidance.
+    #[inline(always)]
+    pub fn fixed(&self) -> bool {
+        self.locked | self.kinematic | self.paused
+    }
+
             /// The agents of RVO2's Circle example (and the defaults): radius 1.5 m, max
             /// speed 2 m/s, neighbour distance 15 m, 10 neighbours, time horizons 10 s.
             pub const RVO2_CIRCLE: AgentParams = AgentParams { $( $name: $default, )* };

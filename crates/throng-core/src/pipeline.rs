@@ -603,6 +603,20 @@ pub fn integrate(
     grid.advance(new_velocity, time_step, serial);
 }
 
+/// The velocities the game set for kinematic agents (not paused), in `out`, to give them
+/// back after the integration (which moves them by none). Only when some agent is
+/// kinematic.
+#[cold]
+#[inline(never)]
+fn kinematic_velocities(agents: &AgentColumns, out: &mut Vec<(u32, Vec2)>) {
+    out.clear();
+    for (i, p) in agents.params.iter().enumerate() {
+        if p.kinematic && !p.paused {
+            out.push((i as u32, agents.velocity[i]));
+        }
+    }
+}
+
 /// Working memory of a step kept between steps, so that the step allocates nothing once it
 /// has grown: what one stage hands the next, and the separation stage's own.
 #[derive(Clone, Debug, Default)]
@@ -614,14 +628,22 @@ pub struct StepBuffers {
     clearance: Vec<f32>,
     /// The overlap separation's working memory.
     separation: SeparationScratch,
+    /// Kinematic agents' velocities, kept across the integration (column, m/s).
+    kinematic: Vec<(u32, Vec2)>,
 }
 
-/// A locked agent's velocity: its preferred one, up to its max speed (rare, kept out of
-/// the per-agent loop's way).
+/// The new velocity of an agent whose velocity is not solved (rare, kept out of the
+/// per-agent loop's way): a locked agent's preferred one, up to its max speed; none for a
+/// paused or kinematic one, which the step does not move (a kinematic agent's velocity is
+/// given back after the integration, from [`kinematic_velocities`]).
 #[cold]
 #[inline(never)]
-fn locked_velocity(agents: &AgentColumns, i: usize) -> Vec2 {
-    agents.pref_velocity[i].clamp_length_max(agents.params[i].max_speed)
+fn fixed_velocity(agents: &AgentColumns, i: usize) -> Vec2 {
+    let p = &agents.params[i];
+    if p.paused | p.kinematic {
+        return Vec2::ZERO;
+    }
+    agents.pref_velocity[i].clamp_length_max(p.max_speed)
 }
 
 /// One whole step, the stages in order.
@@ -654,10 +676,11 @@ pub fn step(
             let clear = clearance(agents, grid, e, scratch);
             // 2c. Velocity: reads the neighbour lists, the entries and the preferred velocity;
             //     writes the ORCA velocity (half-planes, contact lines, linear program). A
-            //     locked agent takes its preferred velocity as it is (up to its max speed).
+            //     locked agent takes its preferred velocity as it is (up to its max speed);
+            //     a paused or kinematic one does not move.
             let i = grid.agent_of_entry()[e] as usize;
-            if agents.params[i].locked {
-                return (locked_velocity(agents, i), clear);
+            if agents.params[i].fixed() {
+                return (fixed_velocity(agents, i), clear);
             }
             let velocity = solve_agent(agents, obstacles, grid, params, e, scratch);
             // 2d. Keep off obstacles (Throng mode): reads that velocity and the obstacle
@@ -668,7 +691,16 @@ pub fn step(
     );
     // 3. Integration: reads `new_velocity`; writes velocities and positions (the columns
     //    and the grid's entries).
+    let kinematic = agents.summary().any_kinematic;
+    if kinematic {
+        kinematic_velocities(agents, &mut buffers.kinematic);
+    }
     integrate(agents, grid, new_velocity, params);
+    if kinematic {
+        for &(i, v) in &buffers.kinematic {
+            agents.velocity[i as usize] = v;
+        }
+    }
     // 4. Separation (Throng mode): reads positions, the grid and `clearance`; writes
     //    positions (the columns and the grid's entries).
     if !params.rvo2_compatible {

@@ -367,6 +367,23 @@ impl World {
         Ok(())
     }
 
+    /// Pauses an agent, or lets it go on: a paused agent stands still whatever its
+    /// preferred velocity, and the agents round it avoid it as a static one (see
+    /// [`AgentParams::paused`]). Pausing stops it at once (its velocity becomes zero).
+    pub fn set_paused(&mut self, handle: AgentHandle, paused: bool) -> Result<(), NoSuchAgent> {
+        let i = self.handles.get(handle)?;
+        let params = AgentParams {
+            paused,
+            ..self.agents.params[i]
+        };
+        self.agents.set_params(i, &params);
+        if paused {
+            self.agents.velocity[i] = Vec2::ZERO;
+        }
+        self.agents_changed();
+        Ok(())
+    }
+
     /// The avoidance priority of an agent (default 1).
     pub fn priority(&self, handle: AgentHandle) -> Result<f32, NoSuchAgent> {
         Ok(self.agents.params[self.handles.get(handle)?].priority)

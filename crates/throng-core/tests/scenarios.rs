@@ -609,3 +609,105 @@ fn a_locked_player_crossing_an_oncoming_crowd_keeps_its_path_exactly() {
         );
     }
 }
+
+#[test]
+fn a_kinematic_agent_is_where_the_game_puts_it_and_the_crowd_avoids_it() {
+    // The game drives a kinematic agent along y = 0 at 1.2 m/s by setting its position and
+    // velocity each frame; the step never moves it or changes its velocity, and the crowd
+    // coming the other way avoids it from that velocity.
+    for rvo2 in [false, true] {
+        let mut w = steersuite_world(rvo2, 1.5);
+        let bot = w
+            .add_agent_with(
+                Vec2::new(-8.0, 0.0),
+                &AgentParams {
+                    kinematic: true,
+                    ..*w.agent_defaults()
+                },
+            )
+            .unwrap();
+        let mut crowd = Vec::new();
+        for k in 0..30 {
+            let p = Vec2::new(4.0 + (k / 6) as f32 * 1.3, -3.0 + (k % 6) as f32 * 1.2);
+            crowd.push(w.add_agent(p).unwrap());
+        }
+        let velocity = Vec2::new(1.2, 0.0);
+        let mut closest = f32::INFINITY;
+        for frame in 0..300 {
+            let at = Vec2::new(-8.0 + 0.06 * frame as f32, 0.0);
+            w.set_position(bot, at).unwrap();
+            w.set_velocity(bot, velocity).unwrap();
+            // A preferred velocity the step must ignore.
+            w.set_pref_velocity(bot, Vec2::new(0.0, 2.0)).unwrap();
+            for &c in &crowd {
+                let ahead = w.position(c).unwrap() - Vec2::new(20.0, 0.0);
+                steer(&mut w, c, ahead);
+            }
+            w.step();
+            assert_eq!(
+                w.position(bot).unwrap(),
+                at,
+                "rvo2 {rvo2}: the step moved it"
+            );
+            assert_eq!(w.velocity(bot).unwrap(), velocity, "rvo2 {rvo2}");
+            for &c in &crowd {
+                closest = closest.min(w.position(c).unwrap().distance(at));
+            }
+        }
+        assert!(all_finite(&w));
+        assert!(
+            closest > 0.97,
+            "rvo2 {rvo2}: an agent came within {closest} m"
+        );
+    }
+}
+
+#[test]
+fn a_paused_agent_stands_still_is_avoided_as_static_and_resumes() {
+    for rvo2 in [false, true] {
+        let mut w = steersuite_world(rvo2, 1.5);
+        let paused = w.add_agent(Vec2::new(0.0, 0.0)).unwrap();
+        w.set_pref_velocity(paused, Vec2::new(1.0, 0.0)).unwrap();
+        w.step();
+        assert!(w.velocity(paused).unwrap().x > 0.0);
+        w.set_paused(paused, true).unwrap();
+        assert_eq!(w.velocity(paused).unwrap(), Vec2::ZERO, "stopped at once");
+        let at = w.position(paused).unwrap();
+        // Ten agents walk straight through where it stands.
+        let walkers: Vec<_> = (0..10)
+            .map(|k| {
+                w.add_agent(Vec2::new(-10.0 - 1.2 * k as f32, 0.05 * (k % 3) as f32))
+                    .unwrap()
+            })
+            .collect();
+        let mut closest = f32::INFINITY;
+        for _ in 0..600 {
+            w.set_pref_velocity(paused, Vec2::new(1.0, 0.0)).unwrap();
+            for &a in &walkers {
+                w.set_pref_velocity(a, Vec2::new(1.0, 0.0)).unwrap();
+            }
+            w.step();
+            assert_eq!(
+                w.position(paused).unwrap(),
+                at,
+                "rvo2 {rvo2}: a paused agent moved"
+            );
+            assert_eq!(w.velocity(paused).unwrap(), Vec2::ZERO);
+            for &a in &walkers {
+                closest = closest.min(w.position(a).unwrap().distance(at));
+            }
+        }
+        // They went round it, and past.
+        assert!(
+            closest > 0.97,
+            "rvo2 {rvo2}: a walker came within {closest} m"
+        );
+        assert!(
+            walkers.iter().all(|&a| w.position(a).unwrap().x > 2.0),
+            "rvo2 {rvo2}"
+        );
+        w.set_paused(paused, false).unwrap();
+        w.step();
+        assert!(w.position(paused).unwrap().x > at.x, "it resumes");
+    }
+}

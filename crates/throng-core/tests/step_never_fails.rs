@@ -27,15 +27,15 @@ fn agent_params() -> impl Strategy<Value = AgentParams> {
         // Mostly the default priority and layers; sometimes others.
         prop_oneof![3 => Just(1.0f32), 1 => 0.0f32..5.0],
         prop_oneof![3 => Just((1u32, u32::MAX)), 1 => (1u32..4, 0u32..4)],
-        // Now and then a locked agent.
-        prop_oneof![5 => Just(false), 1 => Just(true)],
+        // Now and then a locked, kinematic or paused agent.
+        prop_oneof![12 => Just(0u8), 2 => Just(1u8), 1 => Just(2u8), 1 => Just(4u8)],
     )
         .prop_map(
             |(
                 (radius, max_speed, neighbor_dist, max_neighbors, th, tho),
                 priority,
                 (layer, avoid_mask),
-                locked,
+                fixed,
             )| {
                 AgentParams {
                     radius,
@@ -47,7 +47,9 @@ fn agent_params() -> impl Strategy<Value = AgentParams> {
                     priority,
                     layer,
                     avoid_mask,
-                    locked,
+                    locked: fixed & 1 != 0,
+                    kinematic: fixed & 2 != 0,
+                    paused: fixed & 4 != 0,
                 }
             },
         )

@@ -69,8 +69,11 @@
 //!   `navigation = "direct" | "roadmap" | "flow_field"` (direct), `on_arrival = "stop" |
 //!   "next" | "remove"` (stop), `priority` (1: of two agents the higher takes the smaller
 //!   share of the avoidance), `layer` (1, a bit set), `avoid_mask` (all layers: agents
-//!   in none of them are walked through) and `locked` (false; true moves the agent exactly
-//!   at its preferred velocity, never yielding: the others take all of the avoidance). The built-in values are RVO2's Circle example's.
+//!   in none of them are walked through), `locked` (false; true moves the agent exactly
+//!   at its preferred velocity, never yielding: the others take all of the avoidance),
+//!   `kinematic` (false; true leaves the agent where the program puts it, each frame) and
+//!   `paused` (false; true keeps it standing, avoided as a static agent). The built-in
+//!   values are RVO2's Circle example's.
 //!   Every field of [`AgentParams`] is an agent field by its own name (the list is
 //!   [`AgentParams::FIELDS`]); the other four describe the agent's plan.
 //! - `[[agents]]`: `position = [x, y]` and `goal` (one goal) or `goals` (visited in order;

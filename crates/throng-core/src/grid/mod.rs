@@ -462,9 +462,9 @@ impl Grid {
                 extra[k] = EntryExtra {
                     priority: agents.params[i].priority,
                     layer: agents.params[i].layer,
-                    // A locked agent avoids nobody: its partners take all of the avoidance
-                    // (the half-planes, the separation), in both modes.
-                    avoid_mask: if agents.params[i].locked {
+                    // A locked, kinematic or paused agent avoids nobody: its partners take
+                    // all of the avoidance (the half-planes, the separation), in both modes.
+                    avoid_mask: if agents.params[i].fixed() {
                         0
                     } else {
                         agents.params[i].avoid_mask
