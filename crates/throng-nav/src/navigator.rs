@@ -74,6 +74,8 @@ pub(crate) struct PlanState {
     stall: StallTracker,
     /// Whether the agent has ever stalled.
     ever_stalled: bool,
+    /// Whether it was stalled at the end of the last update.
+    was_stalled: bool,
     /// Until when a stalled roadmap or flow-field agent's re-plan lasts, s of simulated time.
     #[cfg_attr(feature = "serde", serde(with = "crate::snapshot::never"))]
     detour_until: f64,
@@ -110,8 +112,14 @@ enum Outcome {
     /// It waits for guidance that is being built.
     Needs(Missing),
     /// It walks with this preferred velocity (m/s); `stalled` if it was found stalled now,
-    /// `first` if for the first time ever.
-    Walk { v: Vec2, stalled: bool, first: bool },
+    /// `first` if for the first time ever, `recovered` if it was stalled at the end of the
+    /// last update and no longer is.
+    Walk {
+        v: Vec2,
+        stalled: bool,
+        first: bool,
+        recovered: bool,
+    },
 }
 
 impl PlanState {
@@ -122,6 +130,7 @@ impl PlanState {
             finished: false,
             stall: StallTracker::new(),
             ever_stalled: false,
+            was_stalled: false,
             detour_until: f64::NEG_INFINITY,
             avoid: None,
             direct_detour: false,
@@ -197,6 +206,12 @@ pub struct NavEvents {
     /// last [`StallConfig::window`](crate::StallConfig::window) seconds. An agent that stays
     /// stuck is listed again after every further window.
     pub stalled: Vec<AgentHandle>,
+    /// Agents that were stalled at the end of the last update and are not now: they made
+    /// progress again, or their goal changed or ran out.
+    pub recovered: Vec<AgentHandle>,
+    /// Agents given a plan ([`Navigator::set_plan`]) since the last update that are in the
+    /// world, in handle order: spawned, or sent somewhere new.
+    pub planned: Vec<AgentHandle>,
     /// Flow-field agents whose field did not fit in [`NavConfig::memory_budget`]: they
     /// follow the roadmap from now on (their plan's navigation becomes
     /// [`Navigation::Roadmap`]).
@@ -210,6 +225,8 @@ impl NavEvents {
         self.finished.clear();
         self.removed.clear();
         self.stalled.clear();
+        self.recovered.clear();
+        self.planned.clear();
         self.over_budget.clear();
     }
 }
@@ -227,32 +244,47 @@ pub struct Navigator {
     stalled_total: usize,
     /// Agents switched from flow fields to the roadmap by the memory budget.
     over_budget_total: usize,
+    /// Agents given a plan since the last update.
+    planned: Vec<AgentHandle>,
+}
+
+/// A navigator's state, borrowed for a snapshot.
+#[cfg(feature = "serde")]
+pub(crate) struct NavParts<'a> {
+    pub config: &'a NavConfig,
+    pub states: &'a AgentMap<PlanState>,
+    pub stalled_total: usize,
+    pub over_budget_total: usize,
+    pub planned: &'a [AgentHandle],
+    pub guidance: &'a Guidance,
 }
 
 #[cfg(feature = "serde")]
 impl Navigator {
     /// The settings, plans, figures and guidance, for a snapshot.
-    pub(crate) fn parts(&self) -> (&NavConfig, &AgentMap<PlanState>, usize, usize, &Guidance) {
-        (
-            &self.config,
-            &self.states,
-            self.stalled_total,
-            self.over_budget_total,
-            &self.guidance,
-        )
+    pub(crate) fn parts(&self) -> NavParts<'_> {
+        NavParts {
+            config: &self.config,
+            states: &self.states,
+            stalled_total: self.stalled_total,
+            over_budget_total: self.over_budget_total,
+            planned: &self.planned,
+            guidance: &self.guidance,
+        }
     }
 
     /// The navigator of a snapshot's parts.
     pub(crate) fn from_parts(
         config: NavConfig,
         states: AgentMap<PlanState>,
-        stalled_total: usize,
-        over_budget_total: usize,
+        (stalled_total, over_budget_total): (usize, usize),
+        planned: Vec<AgentHandle>,
         guidance: Guidance,
     ) -> Self {
         Navigator {
             states,
             gone: Vec::new(),
+            planned,
             config,
             guidance,
             stalled_total,
@@ -350,6 +382,7 @@ impl Navigator {
     /// Gives `agent` a plan (replacing any it had).
     pub fn set_plan(&mut self, agent: AgentHandle, plan: AgentPlan) {
         self.guidance.note_goals(&plan.goals);
+        self.planned.push(agent);
         self.states.insert(agent, PlanState::new(plan));
     }
 
@@ -486,8 +519,13 @@ impl Navigator {
             stalled_total,
             over_budget_total,
             gone,
+            planned,
             ..
         } = self;
+        planned.sort_unstable();
+        planned.dedup();
+        let known = |h: &AgentHandle| states.contains(*h) && world.contains(*h);
+        events.planned.extend(planned.drain(..).filter(known));
         // 1. Arrivals, in handle order.
         gone.clear();
         for (handle, state) in states.iter_mut() {
@@ -555,16 +593,30 @@ impl Navigator {
         // 3. Preferred velocities and stalls, in handle order.
         for (handle, state) in states.iter_mut() {
             let v = match state.outcome {
-                Outcome::Walk { v, stalled, first } => {
+                Outcome::Walk {
+                    v,
+                    stalled,
+                    first,
+                    recovered,
+                } => {
                     if stalled {
                         events.stalled.push(handle);
+                    }
+                    if recovered {
+                        events.recovered.push(handle);
                     }
                     if first {
                         *stalled_total += 1;
                     }
                     v
                 }
-                Outcome::Pending | Outcome::Needs(_) => Vec2::ZERO,
+                Outcome::Pending | Outcome::Needs(_) => {
+                    // No goal left (or none yet): not stalled any more.
+                    if std::mem::take(&mut state.was_stalled) {
+                        events.recovered.push(handle);
+                    }
+                    Vec2::ZERO
+                }
             };
             let _ = world.set_pref_velocity(handle, v);
         }
@@ -664,7 +716,14 @@ impl PlanState {
             self.ever_stalled = true;
             self.replan(config, now, steer);
         }
-        Outcome::Walk { v, stalled, first }
+        let recovered = self.was_stalled && !self.stall.is_stalled();
+        self.was_stalled = self.stall.is_stalled();
+        Outcome::Walk {
+            v,
+            stalled,
+            first,
+            recovered,
+        }
     }
 
     /// Where the agent's guidance steers it, if anywhere but straight at the goal;
@@ -888,6 +947,47 @@ mod tests {
         }
         assert!(nav.finished(a), "at {}", world.position(a).unwrap());
         assert_eq!(nav.stalled_count(), 0);
+    }
+
+    #[test]
+    fn plans_stalls_and_recoveries_are_events() {
+        let mut world = small_world();
+        let wall = world
+            .add_obstacle(&wall(), throng_core::ObstacleKind::Solid)
+            .unwrap();
+        let a = world.add_agent(Vec2::ZERO).unwrap();
+        let mut nav = Navigator::new();
+        // Direct, and not helped: it presses against the wall and stalls.
+        nav.set_plan(a, AgentPlan::to_point(Vec2::new(10.0, 0.0), 1.2, 0.3));
+        let mut events = NavEvents::default();
+        let mut log: Vec<(u64, &str)> = Vec::new();
+        for frame in 0..400 {
+            if frame == 200 {
+                world.remove_obstacle(wall).unwrap();
+            }
+            events.clear();
+            nav.update(&mut world, &mut events);
+            for (list, name) in [
+                (&events.planned, "planned"),
+                (&events.stalled, "stalled"),
+                (&events.recovered, "recovered"),
+                (&events.finished, "finished"),
+            ] {
+                if list.contains(&a) {
+                    log.push((events.step, name));
+                }
+            }
+            world.step();
+        }
+        let names: Vec<&str> = log.iter().map(|e| e.1).collect();
+        assert_eq!(names.first(), Some(&"planned"), "{log:?}");
+        assert_eq!(names.iter().filter(|&&n| n == "planned").count(), 1, "{log:?}");
+        let stalled = names.iter().position(|&n| n == "stalled").expect("it stalls");
+        let recovered = names.iter().position(|&n| n == "recovered").expect("it recovers");
+        let finished = names.iter().position(|&n| n == "finished").expect("it arrives");
+        assert!(stalled < recovered && recovered < finished, "{log:?}");
+        assert!(log[recovered].0 > 200, "recovered only once the wall is gone: {log:?}");
+        assert_eq!(names.iter().filter(|&&n| n == "recovered").count(), 1, "{log:?}");
     }
 
     #[test]

@@ -11,7 +11,7 @@ use crate::config::NavConfig;
 use crate::guidance::{Guidance, GuidanceData};
 use crate::navigator::{Navigator, PlanState};
 use serde::{Deserialize, Serialize};
-use throng_core::{AgentMap, World};
+use throng_core::{AgentHandle, AgentMap, World};
 
 /// A navigator's state, as [`Navigator::snapshot`] writes it and [`Navigator::restore`]
 /// reads it.
@@ -22,19 +22,22 @@ pub struct NavigatorSnapshot {
     states: AgentMap<PlanState>,
     stalled_total: usize,
     over_budget_total: usize,
+    /// Agents given a plan since the last update (reported by the next).
+    planned: Vec<AgentHandle>,
     guidance: GuidanceData,
 }
 
 impl Navigator {
     /// Everything that decides how this navigator goes on, for serde.
     pub fn snapshot(&self) -> NavigatorSnapshot {
-        let (config, states, stalled_total, over_budget_total, guidance) = self.parts();
+        let parts = self.parts();
         NavigatorSnapshot {
-            config: *config,
-            states: states.clone(),
-            stalled_total,
-            over_budget_total,
-            guidance: guidance.data(),
+            config: *parts.config,
+            states: parts.states.clone(),
+            stalled_total: parts.stalled_total,
+            over_budget_total: parts.over_budget_total,
+            planned: parts.planned.to_vec(),
+            guidance: parts.guidance.data(),
         }
     }
 
@@ -49,6 +52,7 @@ impl Navigator {
             states,
             stalled_total,
             over_budget_total,
+            planned,
             guidance,
         } = snapshot;
         for (handle, state) in states.iter() {
@@ -60,8 +64,8 @@ impl Navigator {
         Ok(Navigator::from_parts(
             config,
             states,
-            stalled_total,
-            over_budget_total,
+            (stalled_total, over_budget_total),
+            planned,
             guidance,
         ))
     }
