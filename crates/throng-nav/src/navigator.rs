@@ -981,13 +981,33 @@ mod tests {
         }
         let names: Vec<&str> = log.iter().map(|e| e.1).collect();
         assert_eq!(names.first(), Some(&"planned"), "{log:?}");
-        assert_eq!(names.iter().filter(|&&n| n == "planned").count(), 1, "{log:?}");
-        let stalled = names.iter().position(|&n| n == "stalled").expect("it stalls");
-        let recovered = names.iter().position(|&n| n == "recovered").expect("it recovers");
-        let finished = names.iter().position(|&n| n == "finished").expect("it arrives");
+        assert_eq!(
+            names.iter().filter(|&&n| n == "planned").count(),
+            1,
+            "{log:?}"
+        );
+        let stalled = names
+            .iter()
+            .position(|&n| n == "stalled")
+            .expect("it stalls");
+        let recovered = names
+            .iter()
+            .position(|&n| n == "recovered")
+            .expect("it recovers");
+        let finished = names
+            .iter()
+            .position(|&n| n == "finished")
+            .expect("it arrives");
         assert!(stalled < recovered && recovered < finished, "{log:?}");
-        assert!(log[recovered].0 > 200, "recovered only once the wall is gone: {log:?}");
-        assert_eq!(names.iter().filter(|&&n| n == "recovered").count(), 1, "{log:?}");
+        assert!(
+            log[recovered].0 > 200,
+            "recovered only once the wall is gone: {log:?}"
+        );
+        assert_eq!(
+            names.iter().filter(|&&n| n == "recovered").count(),
+            1,
+            "{log:?}"
+        );
     }
 
     #[test]
