@@ -32,14 +32,17 @@ fn segment_meets_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
     true
 }
 
-/// Whether segments `a–b` and `p–q` cross properly (each strictly separates the other's
-/// endpoints).
-fn segments_cross_properly(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> bool {
+/// Whether the edge `p–q` cuts the line of sight `a–b`, as RVO2's `queryVisibility` judges
+/// with radius 0: `a` and `b` lie strictly on opposite sides of the edge's line, and the
+/// edge's ends do not lie strictly on one side of the sight line. So an edge whose end the
+/// sight line passes exactly through (a corner grazed, or crossed from corner to corner)
+/// blocks it; one the sight only ends on, or runs along, does not.
+fn edge_cuts(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> bool {
     let d1 = det(q - p, a - p);
     let d2 = det(q - p, b - p);
     let d3 = det(b - a, p - a);
     let d4 = det(b - a, q - a);
-    d1 * d2 < 0.0 && d3 * d4 < 0.0
+    d1 * d2 < 0.0 && d3 * d4 <= 0.0
 }
 
 /// Squared distance between two segments that do not cross.
@@ -52,9 +55,12 @@ fn segment_segment_distance_sq(a: Vec2, b: Vec2, p: Vec2, q: Vec2) -> f32 {
 
 impl ObstacleSet {
     /// Whether the segment `a–b` keeps at least `clearance` (m) from every obstacle edge: no
-    /// edge crosses it and none comes nearer than `clearance`. With `clearance = 0` this is
-    /// plain line of sight (an edge that only touches the segment does not block it). Only
-    /// the edges whose boxes the widened segment meets are tested.
+    /// edge cuts it, none comes nearer than `clearance`, and it does not lie inside a solid
+    /// obstacle (or outside a boundary). With `clearance = 0` this is plain line of sight,
+    /// as RVO2's `queryVisibility` with radius 0: an edge the segment only ends on or runs
+    /// along does not block it, a corner it passes exactly through does. Unlike RVO2, a
+    /// segment wholly inside a solid (a diagonal from corner to corner, say) is blocked.
+    /// Only the edges whose boxes the widened segment meets are tested.
     pub fn segment_clear(&self, a: Vec2, b: Vec2, clearance: f32) -> bool {
         self.segment_blocker(a, b, clearance).is_none()
     }
@@ -75,6 +81,14 @@ impl ObstacleSet {
         bvh.leaves(|node| segment_meets_box(a, b, node.mins() - pad, node.maxs() + pad))
             .map(|leaf| self.leaf_vertex(leaf))
             .find(|&edge| self.edge_blocks(edge, a, b, c))
+            .or_else(|| self.inside_edge(a, b))
+    }
+
+    /// For a segment no edge blocks: the first edge of the obstacle it lies inside (on the
+    /// solid side of), if it does. No edge cuts it, so its midpoint says where it lies.
+    fn inside_edge(&self, a: Vec2, b: Vec2) -> Option<u32> {
+        let id = self.obstacle_at((a + b) * 0.5)?;
+        Some(self.polygons[id].1.start)
     }
 
     /// Line of sight with a margin: `Ok(m)` when the segment `a–b` is clear with
@@ -97,7 +111,7 @@ impl ObstacleSet {
             let edge = self.leaf_vertex(leaf);
             let v = &self.vertices[edge as usize];
             let (p, q) = (v.point, self.vertices[v.next as usize].point);
-            if segments_cross_properly(a, b, p, q) {
+            if edge_cuts(a, b, p, q) {
                 return Err(edge);
             }
             let d_sq = segment_segment_distance_sq(a, b, p, q);
@@ -108,20 +122,24 @@ impl ObstacleSet {
                 nearest_sq = nearest_sq.min(d_sq);
             }
         }
+        if let Some(edge) = self.inside_edge(a, b) {
+            return Err(edge);
+        }
         Ok((nearest_sq.sqrt() - c).clamp(0.0, limit))
     }
 
     /// Whether the edge from vertex `edge` (an index into [`ObstacleSet::vertices`]) to
-    /// the next keeps the segment `a–b` from being clear with `clearance` (m): it crosses
-    /// the segment, or comes nearer than `clearance`. `false` for an index out of range.
+    /// the next keeps the segment `a–b` from being clear with `clearance` (m): it cuts the
+    /// segment (as [`ObstacleSet::segment_clear`] says), or comes nearer than `clearance`.
+    /// `false` for an index out of range. (A segment inside an obstacle is blocked by no
+    /// edge in particular: only [`ObstacleSet::segment_clear`] sees that.)
     pub fn edge_blocks(&self, edge: u32, a: Vec2, b: Vec2, clearance: f32) -> bool {
         let Some(v) = self.vertices.get(edge as usize) else {
             return false;
         };
         let c = clearance.max(0.0);
         let (p, q) = (v.point, self.vertices[v.next as usize].point);
-        segments_cross_properly(a, b, p, q)
-            || (c > 0.0 && segment_segment_distance_sq(a, b, p, q) < c * c)
+        edge_cuts(a, b, p, q) || (c > 0.0 && segment_segment_distance_sq(a, b, p, q) < c * c)
     }
 }
 
