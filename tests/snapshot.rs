@@ -152,9 +152,13 @@ fn a_snapshot_that_is_not_a_world_is_refused_with_the_reason() {
 
 /// Pillars, roadmap and flow-field agents on patrols, a door that moves at step 60.
 fn navigated() -> (World, throng::nav::Navigator) {
+    navigated_with(throng::nav::NavConfig::default())
+}
+
+fn navigated_with(config: throng::nav::NavConfig) -> (World, throng::nav::Navigator) {
     use throng::nav::{AgentPlan, Goal, Navigation, Navigator, OnArrival};
     let mut world = world();
-    let mut nav = Navigator::new();
+    let mut nav = Navigator::with_config(config);
     for k in 0..24 {
         let t = k as f32 / 24.0 * std::f32::consts::TAU;
         let from = Vec2::new(0.0, 1.5) + 9.0 * Vec2::new(t.cos(), t.sin());
@@ -267,4 +271,35 @@ fn an_impossible_navigator_snapshot_is_refused_with_the_reason() {
     assert!(e.contains("roadmap radius"), "{e}");
     let e = refused(&|v| v["guidance"]["flows"][0][1]["width"] = 1_000_000_000u64.into());
     assert!(e.contains("flow grid"), "{e}");
+}
+
+#[test]
+fn a_navigator_saved_while_guidance_builds_on_workers_resumes_bitwise() {
+    use throng::nav::{NavConfig, Navigator, NavigatorSnapshot};
+    let config = NavConfig {
+        build_delay: 6,
+        ..NavConfig::default()
+    };
+    let (mut world, mut nav) = navigated_with(config);
+    let mut straight_log = navigate(&mut world, &mut nav, 0, 80);
+    let straight = bits(&world);
+    // Saved at update 3: the first builds are under way, due at update 6.
+    let (mut world, mut nav) = navigated_with(config);
+    let log = navigate(&mut world, &mut nav, 0, 3);
+    let snapshot = serde_json::to_string(&nav.snapshot()).unwrap();
+    assert!(
+        snapshot.contains("\"pending\":[["),
+        "builds under way are saved"
+    );
+    let world: World = serde_json::from_str(&serde_json::to_string(&world).unwrap()).unwrap();
+    let snapshot: NavigatorSnapshot = serde_json::from_str(&snapshot).unwrap();
+    let mut world = world;
+    let mut nav = Navigator::restore(snapshot, &world).unwrap();
+    let resumed = navigate(&mut world, &mut nav, 3, 80);
+    straight_log = straight_log.split_off(log.len());
+    assert_eq!(resumed, straight_log, "events differ after the restore");
+    assert!(
+        bits(&world) == straight,
+        "trajectories differ after the restore"
+    );
 }

@@ -8,7 +8,9 @@ use throng_core::glam::Vec2;
 use throng_core::{ObstacleKind, ObstacleSet};
 
 fn data(name: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/rvo2").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data/rvo2")
+        .join(name);
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -34,7 +36,12 @@ fn queries() -> Vec<(Vec2, Vec2, f32, bool)> {
         .skip(1)
         .map(|line| {
             let v: Vec<f32> = line.split(',').map(|x| x.parse().unwrap()).collect();
-            (Vec2::new(v[0], v[1]), Vec2::new(v[2], v[3]), v[4], v[5] == 1.0)
+            (
+                Vec2::new(v[0], v[1]),
+                Vec2::new(v[2], v[3]),
+                v[4],
+                v[5] == 1.0,
+            )
         })
         .collect()
 }
@@ -60,7 +67,10 @@ fn plain_line_of_sight_is_rvo2s_outside_obstacles_and_blocked_inside() {
         assert_eq!(ours, rvo2, "{a} → {b}: RVO2 says {rvo2}");
         agreed += 1;
     }
-    assert!(agreed > 1000 && inside > 0, "{agreed} agreed, {inside} inside");
+    assert!(
+        agreed > 1000 && inside > 0,
+        "{agreed} agreed, {inside} inside"
+    );
 }
 
 #[test]

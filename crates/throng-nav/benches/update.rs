@@ -8,11 +8,11 @@
 //!
 //! `cargo bench -p throng-nav --bench update`
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use std::time::{Duration, Instant};
 use throng_core::glam::Vec2;
 use throng_core::{AgentParams, ObstacleKind, StepParams, World};
-use throng_nav::{AgentPlan, Goal, NavEvents, Navigation, Navigator, OnArrival};
+use throng_nav::{AgentPlan, Goal, NavConfig, NavEvents, Navigation, Navigator, OnArrival};
 
 /// Blocks per side, building side (m), street width (m).
 const BLOCKS: usize = 12;
@@ -41,8 +41,21 @@ fn crossing(i: usize, j: usize) -> Vec2 {
     )
 }
 
-/// The city with `n` agents, each on a two-goal patrol between street crossings.
+/// The city with `n` agents, each on a two-goal patrol between street crossings, after 50
+/// frames.
 fn city(n: usize) -> (World, Navigator) {
+    let (mut world, mut nav) = fresh_city(n, NavConfig::default());
+    let mut events = NavEvents::default();
+    for _ in 0..50 {
+        events.clear();
+        nav.update(&mut world, &mut events);
+        world.step();
+    }
+    (world, nav)
+}
+
+/// The city with `n` agents and a navigator of `config` that has built nothing yet.
+fn fresh_city(n: usize, config: NavConfig) -> (World, Navigator) {
     let mut world = World::new(StepParams {
         time_step: 0.1,
         ..StepParams::default()
@@ -74,7 +87,7 @@ fn city(n: usize) -> (World, Navigator) {
     let goals: Vec<Vec2> = (0..16)
         .map(|k| crossing(3 * (k % 4) + (k / 4) % 2, 3 * (k / 4) + k % 2))
         .collect();
-    let mut nav = Navigator::new();
+    let mut nav = Navigator::with_config(config);
     let mut rng = Lcg(7);
     let extent = BLOCKS as f32 * PITCH;
     let mut placed = 0;
@@ -104,12 +117,6 @@ fn city(n: usize) -> (World, Navigator) {
             },
         );
         placed += 1;
-    }
-    let mut events = NavEvents::default();
-    for _ in 0..50 {
-        events.clear();
-        nav.update(&mut world, &mut events);
-        world.step();
     }
     (world, nav)
 }
@@ -143,6 +150,32 @@ fn bench_update(c: &mut Criterion) {
                 }
                 spent
             })
+        });
+    }
+    group.finish();
+
+    // The first update of a level, which needs the roadmap and its 16 fields: built in the
+    // update (build_delay 0), or on worker threads while agents walk straight at their goals
+    // (build_delay 2: swapped in two and four updates later).
+    let mut group = c.benchmark_group("city_first_update");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4));
+    for delay in [0u32, 2] {
+        let config = NavConfig {
+            build_delay: delay,
+            ..NavConfig::default()
+        };
+        group.bench_function(BenchmarkId::new("build_delay", delay), |b| {
+            b.iter_batched(
+                || fresh_city(10_000, config),
+                |(mut world, mut nav)| {
+                    nav.update(&mut world, &mut NavEvents::default());
+                    (world, nav)
+                },
+                BatchSize::PerIteration,
+            )
         });
     }
     group.finish();

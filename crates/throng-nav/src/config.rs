@@ -38,6 +38,14 @@ pub struct NavConfig {
     /// the current update are always kept, so the roadmap fallback can pass the budget by
     /// 8 bytes a node for each distinct goal.
     pub memory_budget: usize,
+    /// Whether roadmaps, flow grids and fields are built on worker threads, and how many
+    /// navigator updates after the one that needs one it is swapped in (the update waits
+    /// for it then if it is not done). Agents waiting for guidance walk straight at their
+    /// goals meanwhile (a roadmap or grid first, then its fields: twice the delay). The
+    /// delay is counted in updates, never in time, so results do not depend on how fast
+    /// the workers are. Default 0: built at once, in the update that
+    /// needs it (which then takes as long as the build).
+    pub build_delay: u32,
 }
 
 impl Default for NavConfig {
@@ -50,6 +58,7 @@ impl Default for NavConfig {
             radius_quantum: 0.05,
             sight_clearance: 0.9,
             memory_budget: 1 << 30,
+            build_delay: 0,
         }
     }
 }

@@ -110,7 +110,27 @@ pub struct FlowGeometry {
     pub radius: f32,
 }
 
+impl FlowGeometry {
+    /// The grid of `cell`-sized cells (m) from `min` that covers the rectangle up to `max`
+    /// (m), for agents of `radius` (m): what [`FlowGrid::new`] lays out.
+    pub fn covering(min: Vec2, max: Vec2, cell: f32, radius: f32) -> Self {
+        let size = (max - min).max(Vec2::splat(cell));
+        FlowGeometry {
+            origin: min,
+            cell,
+            width: (size.x / cell).ceil().max(1.0) as usize,
+            height: (size.y / cell).ceil().max(1.0) as usize,
+            radius,
+        }
+    }
+}
+
 impl FlowGrid {
+    /// The grid of `geometry` over `obstacles` (unchecked: from [`FlowGeometry::covering`]).
+    pub(crate) fn with_geometry(obstacles: &ObstacleSet, geometry: FlowGeometry) -> Self {
+        Self::build(obstacles, geometry)
+    }
+
     /// Where the grid lies and how fine it is.
     pub fn geometry(&self) -> FlowGeometry {
         FlowGeometry {
@@ -171,17 +191,7 @@ impl FlowGrid {
     /// Lays cells of side `cell` (m) over `[min, max]` (m) and marks those an agent of
     /// `radius` (m) cannot stand in.
     pub fn new(obstacles: &ObstacleSet, min: Vec2, max: Vec2, cell: f32, radius: f32) -> Self {
-        let size = (max - min).max(Vec2::splat(cell));
-        let width = (size.x / cell).ceil().max(1.0) as usize;
-        let height = (size.y / cell).ceil().max(1.0) as usize;
-        let geometry = FlowGeometry {
-            origin: min,
-            cell,
-            width,
-            height,
-            radius,
-        };
-        Self::build(obstacles, geometry)
+        Self::build(obstacles, FlowGeometry::covering(min, max, cell, radius))
     }
 
     /// The grid of `geometry`, its cells blocked for `obstacles`.

@@ -3,14 +3,16 @@
 //! Everything is built on first use from the world's obstacles and kept until the
 //! obstacles change. Maps are ordered (`BTreeMap`), so nothing depends on hash order.
 
+use crate::build::{Built, Pending, Work};
 use crate::config::NavConfig;
-use crate::flow_field::{FlowField, FlowGrid};
+use crate::flow_field::{FlowField, FlowGeometry, FlowGrid};
 use crate::goal::Goal;
 use crate::roadmap::{
     Followed, Roadmap, RoadmapField, Sight, WaypointQuery, WaypointScratch, TO_GOAL,
 };
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 use throng_core::glam::Vec2;
 use throng_core::ObstacleSet;
 use throng_core::World;
@@ -150,13 +152,13 @@ pub(crate) enum Missing {
 
 #[derive(Clone, Debug)]
 struct RoadmapEntry {
-    map: Roadmap,
+    map: Arc<Roadmap>,
     fields: BTreeMap<GoalKey, Cached<RoadmapField>>,
 }
 
 #[derive(Clone, Debug)]
 struct FlowEntry {
-    grid: FlowGrid,
+    grid: Arc<FlowGrid>,
     fields: BTreeMap<GoalKey, Cached<FlowField>>,
 }
 
@@ -197,6 +199,8 @@ pub(crate) struct Guidance {
     peak_bytes: usize,
     /// Navigator updates begun so far.
     tick: u64,
+    /// Builds on worker threads, in the order they were requested.
+    pending: Vec<Pending>,
 }
 
 /// What a snapshot keeps of the guidance: which roadmaps, grids and fields were built
@@ -214,6 +218,28 @@ pub(crate) struct GuidanceData {
     roadmaps: Vec<(u32, f32, FieldUses)>,
     /// Per radius class: the flow grid, and its fields.
     flows: Vec<(u32, crate::flow_field::FlowGeometry, FieldUses)>,
+    /// Builds under way: class, goal key, the update they are due, and what they build.
+    pending: Vec<(u32, Option<[u32; 5]>, u64, WorkData)>,
+}
+
+/// A build under way, as a snapshot keeps it.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+enum WorkData {
+    Roadmap {
+        radius: f32,
+        margin: f32,
+    },
+    RoadmapField {
+        target: Vec2,
+    },
+    FlowGrid {
+        geometry: crate::flow_field::FlowGeometry,
+    },
+    FlowField {
+        goal: Goal,
+    },
 }
 
 /// Cached fields: each one's goal key and the update that last used it.
@@ -247,6 +273,26 @@ impl Guidance {
                     (c, e.grid.geometry(), uses(fields))
                 })
                 .collect(),
+            pending: self
+                .pending
+                .iter()
+                .map(|p| {
+                    let work = match &p.work {
+                        Work::Roadmap { radius, margin } => WorkData::Roadmap {
+                            radius: *radius,
+                            margin: *margin,
+                        },
+                        Work::RoadmapField { target, .. } => {
+                            WorkData::RoadmapField { target: *target }
+                        }
+                        Work::FlowGrid { geometry } => WorkData::FlowGrid {
+                            geometry: *geometry,
+                        },
+                        Work::FlowField { goal, .. } => WorkData::FlowField { goal: *goal },
+                    };
+                    (p.class, p.key, p.due, work)
+                })
+                .collect(),
         }
     }
 
@@ -275,7 +321,7 @@ impl Guidance {
             let map = Roadmap::build(obstacles, radius, config.roadmap.margin);
             g.bytes += map.bytes();
             let mut entry = RoadmapEntry {
-                map,
+                map: Arc::new(map),
                 fields: BTreeMap::new(),
             };
             for (key, used) in fields {
@@ -292,7 +338,7 @@ impl Guidance {
             let grid = FlowGrid::from_geometry(obstacles, geometry, config.memory_budget)?;
             g.bytes += grid.bytes();
             let mut entry = FlowEntry {
-                grid,
+                grid: Arc::new(grid),
                 fields: BTreeMap::new(),
             };
             for (key, used) in fields {
@@ -301,6 +347,49 @@ impl Guidance {
                 entry.fields.insert(GoalKey(key), Cached::new(field, used));
             }
             g.flows.insert(class, entry);
+        }
+        let shared = Arc::new(obstacles.clone());
+        for (class, key, due, work) in data.pending {
+            let work = match work {
+                WorkData::Roadmap { radius, margin } => {
+                    let fine = |v: f32| (0.0..=1e3).contains(&v);
+                    if !(fine(radius) && radius > 0.0 && fine(margin)) {
+                        return Err(format!(
+                            "a pending roadmap of radius {radius} is out of range"
+                        ));
+                    }
+                    Work::Roadmap { radius, margin }
+                }
+                WorkData::RoadmapField { target } => {
+                    let map = g.roadmaps.get(&class).map(|e| e.map.clone());
+                    let map =
+                        map.ok_or_else(|| format!("a pending field of no roadmap ({class})"))?;
+                    g.bytes += RoadmapField::bytes_for(map.nodes().len());
+                    Work::RoadmapField { map, target }
+                }
+                WorkData::FlowGrid { geometry } => {
+                    // Checked as restored grids are (the cells are marked when it is due).
+                    FlowGrid::from_geometry(&ObstacleSet::new(), geometry, config.memory_budget)?;
+                    Work::FlowGrid { geometry }
+                }
+                WorkData::FlowField { goal } => {
+                    let (lo, hi) = goal.bounds();
+                    if !(lo.is_finite() && hi.is_finite()) {
+                        return Err("a pending flow field's goal is not finite".into());
+                    }
+                    let grid = g.flows.get(&class).map(|e| e.grid.clone());
+                    let grid =
+                        grid.ok_or_else(|| format!("a pending field of no grid ({class})"))?;
+                    g.bytes += grid.field_bytes();
+                    Work::FlowField { grid, goal }
+                }
+            };
+            let key_ok = key.is_none_or(|k| GoalKey(k).goal().is_some());
+            if !key_ok {
+                return Err(format!("a pending build names an impossible goal {key:?}"));
+            }
+            g.pending
+                .push(Pending::deferred(class, key, work, due, &shared));
         }
         g.peak_bytes = g.peak_bytes.max(g.bytes);
         Ok(g)
@@ -311,6 +400,7 @@ impl Guidance {
     /// Drops everything but the goal bounds and the figures.
     pub fn clear(&mut self) {
         self.epoch += 1;
+        self.pending.clear();
         self.roadmaps.clear();
         self.flows.clear();
         self.bytes = 0;
@@ -320,6 +410,11 @@ impl Guidance {
     /// epoch must not be followed.
     pub fn epoch(&self) -> u64 {
         self.epoch
+    }
+
+    /// Navigator updates begun so far.
+    pub fn tick(&self) -> u64 {
+        self.tick
     }
 
     /// Starts a navigator update: fields used from now on are this update's.
@@ -412,73 +507,155 @@ impl Guidance {
         true
     }
 
-    /// Builds what `missing` names, unless it is there already. A flow field that does
-    /// not fit in the memory budget, even after dropping every field not used in this
-    /// update, is not built: [`OverBudget`]. Roadmap fields are small (8 bytes a node) and
-    /// the fallback of flow fields that do not fit: one needed now is built even if nothing
-    /// can be dropped for it.
+    /// Builds what `missing` names, unless it is there already (or being built). A flow
+    /// field that does not fit in the memory budget, even after dropping every field not
+    /// used in this update, is not built: [`OverBudget`]. Roadmap fields are small (8 bytes
+    /// a node) and the fallback of flow fields that do not fit: one needed now is built even
+    /// if nothing can be dropped for it.
     pub fn build(
         &mut self,
         world: &World,
         config: &NavConfig,
         missing: Missing,
     ) -> Result<(), OverBudget> {
-        let obstacles = world.obstacles();
+        if let Some((class, key, work)) = self.plan(world, config, missing)? {
+            let built = work.run(world.obstacles());
+            self.insert(class, key, built);
+        }
+        Ok(())
+    }
+
+    /// As [`Guidance::build`], but on a worker thread: the result is swapped in by the
+    /// first [`Guidance::swap_in`] of update `due` or later. `shared` is the copy of the
+    /// obstacles the workers of this update share (made on the first request).
+    pub fn request(
+        &mut self,
+        world: &World,
+        config: &NavConfig,
+        missing: Missing,
+        due: u64,
+        shared: &mut Option<Arc<ObstacleSet>>,
+    ) -> Result<(), OverBudget> {
+        if let Some((class, key, work)) = self.plan(world, config, missing)? {
+            let obstacles = shared.get_or_insert_with(|| Arc::new(world.obstacles().clone()));
+            self.pending
+                .push(Pending::start(class, key, work, due, obstacles));
+        }
+        Ok(())
+    }
+
+    /// Whether a build of what `missing` names is under way.
+    pub fn is_pending(&self, missing: &Missing) -> bool {
+        let (class, kind, key) = missing_key(missing);
+        self.pending
+            .iter()
+            .any(|p| p.class == class && work_kind(&p.work) == kind && p.key == key)
+    }
+
+    /// Swaps in, in the order they were requested, the worker builds due by this update,
+    /// waiting for any not done yet.
+    pub fn swap_in(&mut self) {
         let tick = self.tick;
-        match missing {
+        if self.pending.iter().all(|p| p.due > tick) {
+            return;
+        }
+        let (due, later): (Vec<Pending>, Vec<Pending>) = std::mem::take(&mut self.pending)
+            .into_iter()
+            .partition(|p| p.due <= tick);
+        self.pending = later;
+        for p in due {
+            let (class, key) = (p.class, p.key);
+            self.insert(class, key, p.finish());
+        }
+    }
+
+    /// What `missing` needs built, if it is neither built nor being built: its class, its
+    /// goal key (for a field) and the work. A field's memory is reserved here.
+    fn plan(
+        &mut self,
+        world: &World,
+        config: &NavConfig,
+        missing: Missing,
+    ) -> Result<Option<Planned>, OverBudget> {
+        if self.is_pending(&missing) {
+            return Ok(None);
+        }
+        Ok(match missing {
             Missing::Roadmap { class, radius } => {
-                if !self.roadmaps.contains_key(&class) {
-                    let map = Roadmap::build(obstacles, radius, config.roadmap.margin);
-                    self.grow(map.bytes());
-                    let fields = BTreeMap::new();
-                    self.roadmaps.insert(class, RoadmapEntry { map, fields });
-                }
+                (!self.roadmaps.contains_key(&class)).then(|| {
+                    let margin = config.roadmap.margin;
+                    (class, None, Work::Roadmap { radius, margin })
+                })
             }
             Missing::RoadmapField { class, target } => {
                 let key = GoalKey::of(&Goal::Point(target));
                 let Some(entry) = self.roadmaps.get(&class) else {
-                    return Ok(());
+                    return Ok(None);
                 };
-                if !entry.fields.contains_key(&key) {
-                    let field = entry.map.field(obstacles, target);
-                    self.make_room(field.bytes(), config.memory_budget);
-                    self.grow(field.bytes());
-                    if let Some(entry) = self.roadmaps.get_mut(&class) {
-                        entry.fields.insert(key, Cached::new(field, tick));
-                    }
+                if entry.fields.contains_key(&key) {
+                    return Ok(None);
                 }
+                let map = entry.map.clone();
+                let need = RoadmapField::bytes_for(map.nodes().len());
+                self.make_room(need, config.memory_budget);
+                self.grow(need);
+                Some((class, Some(key.0), Work::RoadmapField { map, target }))
             }
-            Missing::FlowGrid { class, radius } => {
-                if !self.flows.contains_key(&class) {
-                    let (lo, hi) = world_extent(world, self.goal_bounds);
-                    let pad = Vec2::splat(config.flow_field.margin.max(0.0) + radius);
-                    let (lo, hi) = (lo - pad, hi + pad);
-                    let cell = config.flow_field.cell_for(radius, hi - lo);
-                    let grid = FlowGrid::new(obstacles, lo, hi, cell, radius);
-                    self.grow(grid.bytes());
-                    let fields = BTreeMap::new();
-                    self.flows.insert(class, FlowEntry { grid, fields });
-                }
-            }
+            Missing::FlowGrid { class, radius } => (!self.flows.contains_key(&class)).then(|| {
+                let (lo, hi) = world_extent(world, self.goal_bounds);
+                let pad = Vec2::splat(config.flow_field.margin.max(0.0) + radius);
+                let (lo, hi) = (lo - pad, hi + pad);
+                let cell = config.flow_field.cell_for(radius, hi - lo);
+                let geometry = FlowGeometry::covering(lo, hi, cell, radius);
+                (class, None, Work::FlowGrid { geometry })
+            }),
             Missing::FlowField { class, goal } => {
                 let key = GoalKey::of(&goal);
                 let Some(entry) = self.flows.get(&class) else {
-                    return Ok(());
+                    return Ok(None);
                 };
-                if !entry.fields.contains_key(&key) {
-                    let need = entry.grid.field_bytes();
-                    if !self.make_room(need, config.memory_budget) {
-                        return Err(OverBudget);
-                    }
-                    self.grow(need);
-                    if let Some(entry) = self.flows.get_mut(&class) {
-                        let field = FlowField::new(&entry.grid, &goal);
-                        entry.fields.insert(key, Cached::new(field, tick));
-                    }
+                if entry.fields.contains_key(&key) {
+                    return Ok(None);
+                }
+                let grid = entry.grid.clone();
+                let need = grid.field_bytes();
+                if !self.make_room(need, config.memory_budget) {
+                    return Err(OverBudget);
+                }
+                self.grow(need);
+                Some((class, Some(key.0), Work::FlowField { grid, goal }))
+            }
+        })
+    }
+
+    /// Puts a finished build in the caches (a field's memory was reserved when planned).
+    fn insert(&mut self, class: u32, key: Option<[u32; 5]>, built: Built) {
+        let tick = self.tick;
+        match (built, key) {
+            (Built::Roadmap(map), _) => {
+                self.grow(map.bytes());
+                let fields = BTreeMap::new();
+                let map = Arc::new(map);
+                self.roadmaps.insert(class, RoadmapEntry { map, fields });
+            }
+            (Built::FlowGrid(grid), _) => {
+                self.grow(grid.bytes());
+                let fields = BTreeMap::new();
+                let grid = Arc::new(grid);
+                self.flows.insert(class, FlowEntry { grid, fields });
+            }
+            (Built::RoadmapField(field), Some(key)) => {
+                if let Some(entry) = self.roadmaps.get_mut(&class) {
+                    entry.fields.insert(GoalKey(key), Cached::new(field, tick));
                 }
             }
+            (Built::FlowField(field), Some(key)) => {
+                if let Some(entry) = self.flows.get_mut(&class) {
+                    entry.fields.insert(GoalKey(key), Cached::new(field, tick));
+                }
+            }
+            _ => {}
         }
-        Ok(())
     }
 
     /// The rest of a roadmap path for drawing, m: from `node` of the roadmap of `class`
@@ -707,6 +884,32 @@ fn world_extent(world: &World, goals: Option<(Vec2, Vec2)>) -> (Vec2, Vec2) {
         return (Vec2::ZERO, Vec2::ZERO);
     }
     (lo, hi)
+}
+
+/// A build to run: its radius class, its goal key (for a field) and the work.
+type Planned = (u32, Option<[u32; 5]>, Work);
+
+/// A missing build's class, kind (0 roadmap, 1 roadmap field, 2 flow grid, 3 flow field) and
+/// goal key.
+fn missing_key(missing: &Missing) -> (u32, u8, Option<[u32; 5]>) {
+    match *missing {
+        Missing::Roadmap { class, .. } => (class, 0, None),
+        Missing::RoadmapField { class, target } => {
+            (class, 1, Some(GoalKey::of(&Goal::Point(target)).0))
+        }
+        Missing::FlowGrid { class, .. } => (class, 2, None),
+        Missing::FlowField { class, goal } => (class, 3, Some(GoalKey::of(&goal).0)),
+    }
+}
+
+/// The kind of a build, numbered as [`missing_key`] does.
+fn work_kind(work: &Work) -> u8 {
+    match work {
+        Work::Roadmap { .. } => 0,
+        Work::RoadmapField { .. } => 1,
+        Work::FlowGrid { .. } => 2,
+        Work::FlowField { .. } => 3,
+    }
 }
 
 /// Heap memory of a flow grid and its fields, bytes.

@@ -50,6 +50,7 @@
 
 #![warn(missing_docs)]
 
+mod build;
 pub mod config;
 pub mod flow_field;
 pub mod goal;

@@ -98,6 +98,10 @@ pub(crate) struct PlanState {
     /// Its radius in this update, m.
     #[cfg_attr(feature = "serde", serde(skip))]
     radius: f32,
+    /// Whether, in this update, it walks straight at its goal while its guidance is built
+    /// on a worker thread.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    waiting: bool,
     /// What this update decided for it.
     #[cfg_attr(feature = "serde", serde(skip))]
     outcome: Outcome,
@@ -139,6 +143,7 @@ impl PlanState {
             look_at: f64::NEG_INFINITY,
             query: None,
             radius: 0.0,
+            waiting: false,
             outcome: Outcome::Pending,
         }
     }
@@ -511,6 +516,7 @@ impl Navigator {
         events.step = world.steps();
         self.guidance.sync(world.obstacles());
         self.guidance.begin_update();
+        self.guidance.swap_in();
         let now = world.time();
         let config = self.config;
         let Navigator {
@@ -530,6 +536,7 @@ impl Navigator {
         gone.clear();
         for (handle, state) in states.iter_mut() {
             state.query = None;
+            state.waiting = false;
             state.outcome = Outcome::Pending;
             state.waypoint = None;
             let Ok(position) = world.position(handle) else {
@@ -573,13 +580,22 @@ impl Navigator {
                     }
                 });
             let mut waiting = false;
+            let mut shared = None;
+            let due = guidance.tick() + u64::from(config.build_delay);
             for (handle, state) in states.iter_mut() {
                 let Outcome::Needs(missing) = state.outcome else {
                     continue;
                 };
                 waiting = true;
                 state.outcome = Outcome::Pending;
-                if guidance.build(world, &config, missing) == Err(OverBudget) {
+                let built = if config.build_delay == 0 {
+                    guidance.build(world, &config, missing)
+                } else {
+                    state.waiting = true;
+                    guidance.request(world, &config, missing, due, &mut shared)
+                };
+                if built == Err(OverBudget) {
+                    state.waiting = false;
                     events.over_budget.push(handle);
                     *over_budget_total += 1;
                     state.plan.navigation = Navigation::Roadmap;
@@ -737,6 +753,9 @@ impl PlanState {
         now: f64,
         scratch: &mut WaypointScratch,
     ) -> Result<Option<Steer>, Missing> {
+        if self.waiting {
+            return Ok(None);
+        }
         let detouring = now < self.detour_until;
         Ok(match self.plan.navigation {
             Navigation::Direct if self.direct_detour => {
@@ -947,6 +966,77 @@ mod tests {
         }
         assert!(nav.finished(a), "at {}", world.position(a).unwrap());
         assert_eq!(nav.stalled_count(), 0);
+    }
+
+    #[test]
+    fn guidance_built_on_workers_arrives_after_the_delay_and_the_same_every_time() {
+        let run = |delay: u32| {
+            let mut world = small_world();
+            world
+                .add_obstacle(&wall(), throng_core::ObstacleKind::Solid)
+                .unwrap();
+            let mut nav = Navigator::with_config(NavConfig {
+                build_delay: delay,
+                ..NavConfig::default()
+            });
+            let mut agents = Vec::new();
+            for (k, navigation) in [Navigation::Roadmap, Navigation::FlowField]
+                .into_iter()
+                .enumerate()
+            {
+                let a = world.add_agent(Vec2::new(0.0, k as f32 - 0.5)).unwrap();
+                let mut plan = AgentPlan::to_point(Vec2::new(10.0, 2.0 * k as f32 - 1.0), 1.2, 0.3);
+                plan.navigation = navigation;
+                nav.set_plan(a, plan);
+                agents.push(a);
+            }
+            let mut events = NavEvents::default();
+            let mut prefs = Vec::new();
+            for _ in 0..250 {
+                events.clear();
+                nav.update(&mut world, &mut events);
+                let row: Vec<(Vec2, Vec2)> = agents
+                    .iter()
+                    .map(|&a| (world.position(a).unwrap(), world.pref_velocity(a).unwrap()))
+                    .collect();
+                prefs.push(row);
+                world.step();
+            }
+            let bits: Vec<_> = world
+                .positions()
+                .iter()
+                .map(|p| (p.x.to_bits(), p.y.to_bits()))
+                .collect();
+            (prefs, bits, agents.iter().all(|&a| nav.finished(a)))
+        };
+        let (inline, _, arrived) = run(0);
+        assert!(arrived);
+        let (first, bits, arrived) = run(4);
+        assert!(arrived, "guided round the wall once the builds arrived");
+        // Straight at the goal while the roadmap and the flow grid are built (four
+        // updates), then their fields (four more)…
+        for (update, row) in first.iter().enumerate().take(8) {
+            for (k, &(p, v)) in row.iter().enumerate() {
+                let goal = Vec2::new(10.0, 2.0 * k as f32 - 1.0);
+                assert_eq!(
+                    v,
+                    direct_velocity(p, goal, 1.2),
+                    "update {update}, agent {k}"
+                );
+            }
+        }
+        // … then guided, as with inline builds from the start: the roadmap agent heads
+        // for a corner of the wall, not at its goal.
+        let goal = Vec2::new(10.0, -1.0);
+        let (p, v) = first[8][0];
+        assert_ne!(v, direct_velocity(p, goal, 1.2));
+        assert_ne!(inline[0][0].1, direct_velocity(inline[0][0].0, goal, 1.2));
+        // The same every time, however fast the workers.
+        for _ in 0..3 {
+            let (again, again_bits, _) = run(4);
+            assert_eq!(again, first);
+            assert_eq!(again_bits, bits);
+        }
     }
 
     #[test]
