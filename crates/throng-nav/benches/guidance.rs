@@ -1,5 +1,6 @@
 //! Building guidance round many obstacles: the roadmap of 400 square pillars (1 600
-//! corners), its shortest paths to one goal, and a flow field over the same 106 m square.
+//! corners), the same roadmap rebuilt after one pillar moved, its shortest paths to one
+//! goal, and a flow field over the same 106 m square.
 //!
 //! `cargo bench -p throng-nav --bench guidance`
 
@@ -39,6 +40,27 @@ fn bench_guidance(c: &mut Criterion) {
         b.iter(|| Roadmap::build(black_box(&set), 0.3, 0.1))
     });
     let map = Roadmap::build(&set, 0.3, 0.1);
+    // A door: one pillar in the middle slides by 1 m; the roadmap is rebuilt testing again
+    // only the links near it.
+    let mut moved = set.clone();
+    let before = moved.revision();
+    let middle = moved.handle_of(210);
+    let c = Vec2::new(5.0 * 10.0 + 1.0, 5.0 * 10.0);
+    moved
+        .set_vertices(
+            middle,
+            &[
+                c - 1.0,
+                Vec2::new(c.x + 1.0, c.y - 1.0),
+                c + 1.0,
+                Vec2::new(c.x - 1.0, c.y + 1.0),
+            ],
+        )
+        .expect("a valid square");
+    let changed = moved.changed_since(before).expect("a solid moved");
+    group.bench_function("roadmap_rebuild_one_pillar_moved", |b| {
+        b.iter(|| map.rebuild(black_box(&moved), changed))
+    });
     group.bench_function("roadmap_field", |b| {
         b.iter(|| map.field(black_box(&set), goal))
     });

@@ -90,6 +90,7 @@ impl Pending {
         }
     }
 
+    #[cfg(feature = "serde")]
     /// A build still to be swapped in at `due` whose result will be made when it is
     /// (restored from a snapshot: the result is the same whenever it is made).
     pub fn deferred(

@@ -432,13 +432,29 @@ impl Guidance {
         self.peak_bytes
     }
 
-    /// Drops the caches if the obstacles changed (added, removed or moved) since they
-    /// were built.
+    /// Brings the caches up to date if the obstacles changed (added, removed or moved)
+    /// since they were built: each roadmap is rebuilt testing again only the links near the
+    /// change ([`Roadmap::rebuild`], bit for bit a fresh build), and the flow grids and all
+    /// fields are dropped, to be built again when needed. When the change is not known
+    /// (a boundary changed, or too many changes ago), everything is dropped.
     pub fn sync(&mut self, obstacles: &ObstacleSet) {
         let now = obstacles.revision();
-        if now != self.seen {
-            self.clear();
-            self.seen = now;
+        if now == self.seen {
+            return;
+        }
+        let changed = obstacles.changed_since(self.seen);
+        let roadmaps = std::mem::take(&mut self.roadmaps);
+        self.clear();
+        self.seen = now;
+        let Some(changed) = changed else {
+            return;
+        };
+        for (class, entry) in roadmaps {
+            let map = entry.map.rebuild(obstacles, changed);
+            self.grow(map.bytes());
+            let fields = BTreeMap::new();
+            let map = Arc::new(map);
+            self.roadmaps.insert(class, RoadmapEntry { map, fields });
         }
     }
 

@@ -59,7 +59,12 @@ pub const TO_GOAL: u32 = u32::MAX;
 #[derive(Clone, Debug, Default)]
 pub struct Roadmap {
     radius: f32,
+    margin: f32,
     nodes: Vec<Vec2>,
+    /// Per node, the corner it belongs to as the points before and after it, when the
+    /// corner is used for the tangency test: with the position, what a node is, so that a
+    /// rebuild knows it again.
+    corners: Vec<Option<[Vec2; 2]>>,
     /// Links of node `i` are `links[offsets[i]..offsets[i + 1]]`: (node, length in m).
     offsets: Vec<u32>,
     links: Vec<(u32, f32)>,
@@ -182,6 +187,34 @@ fn key(cost: f32, node: u32) -> u64 {
     (u64::from(cost.to_bits()) << 32) | u64::from(node)
 }
 
+/// Whether the segment `a–b` meets the box `[lo, hi]` (slab test; an empty box meets
+/// nothing).
+fn segment_meets_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
+    if !(lo.cmple(hi).all()) {
+        return false;
+    }
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for (o, dd, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
+        if dd == 0.0 {
+            if o < l || o > h {
+                return false;
+            }
+        } else {
+            let (mut ta, mut tb) = ((l - o) / dd, (h - o) / dd);
+            if ta > tb {
+                std::mem::swap(&mut ta, &mut tb);
+            }
+            t0 = t0.max(ta);
+            t1 = t1.min(tb);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 /// Outward (walkable-side) normal of an edge with unit direction `u`: agents keep to the
 /// right of every edge.
 fn outward(u: Vec2) -> Vec2 {
@@ -192,6 +225,29 @@ impl Roadmap {
     /// Builds the graph for agents of `radius` (m) around `obstacles`, whose edges `edges`
     /// indexes; nodes sit `radius + margin` (m) off the corners.
     pub fn build(obstacles: &ObstacleSet, radius: f32, margin: f32) -> Self {
+        Self::build_reusing(obstacles, radius, margin, None)
+    }
+
+    /// The roadmap [`Roadmap::build`] would build now, for this one's radius and margin,
+    /// from this one (built before `obstacles` changed within the box `changed`, from
+    /// [`ObstacleSet::changed_since`]): every link whose segment keeps clear of the box
+    /// is taken as it was, and only the others are tested. The result is bit for bit a
+    /// fresh build's.
+    pub fn rebuild(&self, obstacles: &ObstacleSet, changed: (Vec2, Vec2)) -> Self {
+        Self::build_reusing(obstacles, self.radius, self.margin, Some((self, changed)))
+    }
+
+    /// Whether nodes `a` and `b` are linked.
+    fn linked(&self, a: usize, b: u32) -> bool {
+        self.links(a).binary_search_by_key(&b, |&(j, _)| j).is_ok()
+    }
+
+    fn build_reusing(
+        obstacles: &ObstacleSet,
+        radius: f32,
+        margin: f32,
+        old: Option<(&Roadmap, (Vec2, Vec2))>,
+    ) -> Self {
         let d = radius + margin.max(0.0);
         let vertices = obstacles.vertices();
         // Candidate nodes, each with the corner it belongs to when that corner can be used
@@ -227,6 +283,7 @@ impl Roadmap {
         }
         let mut nodes = Vec::new();
         let mut anchors = Vec::new();
+        let mut corners = Vec::new();
         for (point, anchor) in candidates {
             if obstacles.contains_point(point)
                 || obstacles.distance_to_edges_near(point, radius) < radius
@@ -235,7 +292,46 @@ impl Roadmap {
             }
             nodes.push(point);
             anchors.push(anchor);
+            corners.push(anchor.map(|c| {
+                let v = &vertices[c];
+                [
+                    vertices[v.prev as usize].point,
+                    vertices[v.next as usize].point,
+                ]
+            }));
         }
+        // The old node each node is, if it is one (same place, same corner), and the
+        // box, widened by the radius, outside which old links still hold.
+        let was: Vec<Option<u32>> = match old {
+            Some((map, _)) => {
+                let bits = |p: Vec2, c: &Option<[Vec2; 2]>| {
+                    let b = |q: Vec2| [q.x.to_bits(), q.y.to_bits()];
+                    (b(p), c.map(|[u, w]| (b(u), b(w))))
+                };
+                let index: std::collections::HashMap<_, u32> = map
+                    .nodes
+                    .iter()
+                    .zip(&map.corners)
+                    .enumerate()
+                    .map(|(k, (&p, c))| (bits(p, c), k as u32))
+                    .collect();
+                nodes
+                    .iter()
+                    .zip(&corners)
+                    .map(|(&p, c)| index.get(&bits(p, c)).copied())
+                    .collect()
+            }
+            None => vec![None; nodes.len()],
+        };
+        let pad = Vec2::splat(radius * (1.0 + 1e-4) + 1e-4);
+        let reused = |i: usize, j: usize| -> Option<bool> {
+            let (map, (lo, hi)) = old?;
+            let (a, b) = (was[i]?, was[j]?);
+            if segment_meets_box(nodes[i], nodes[j], lo - pad, hi + pad) {
+                return None;
+            }
+            Some(map.linked(a as usize, b))
+        };
         // Tangency: a shortest path bends round a corner, so both neighbours of the corner
         // lie on one side of the link.
         let tangent = |from: usize, to: Vec2| -> bool {
@@ -253,7 +349,11 @@ impl Roadmap {
                 if !tangent(i, nodes[j]) || !tangent(j, nodes[i]) {
                     continue;
                 }
-                if obstacles.segment_clear(nodes[i], nodes[j], radius) {
+                let clear = match reused(i, j) {
+                    Some(linked) => linked,
+                    None => obstacles.segment_clear(nodes[i], nodes[j], radius),
+                };
+                if clear {
                     let w = nodes[i].distance(nodes[j]);
                     adjacency[i].push((j as u32, w));
                     adjacency[j].push((i as u32, w));
@@ -269,7 +369,9 @@ impl Roadmap {
         }
         Roadmap {
             radius,
+            margin: margin.max(0.0),
             nodes,
+            corners,
             offsets,
             links,
         }
@@ -288,6 +390,7 @@ impl Roadmap {
     /// Heap memory this roadmap holds, bytes.
     pub fn bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<Vec2>()
+            + self.corners.len() * std::mem::size_of::<Option<[Vec2; 2]>>()
             + self.offsets.len() * std::mem::size_of::<u32>()
             + self.links.len() * std::mem::size_of::<(u32, f32)>()
     }

@@ -18,6 +18,7 @@ impl ObstacleSet {
         let k = self
             .index_of(handle)
             .ok_or(ObstacleEditError::NoSuchObstacle(handle))?;
+        let (kind, was) = (self.polygons[k].0, self.bounds[k]);
         self.splice(k, &[]);
         let slot = self.polygon_slot.remove(k);
         if let Some(solids) = &mut self.solids {
@@ -48,6 +49,7 @@ impl ObstacleSet {
             }
         }
         self.revision = next_revision();
+        self.log_change(kind, was);
         Ok(())
     }
 
@@ -64,6 +66,7 @@ impl ObstacleSet {
             .ok_or(ObstacleEditError::NoSuchObstacle(handle))?;
         let kind = self.polygons[k].0;
         validate_polygon(vertices, kind).map_err(ObstacleEditError::Invalid)?;
+        let was = self.bounds[k];
         self.splice(k, vertices);
         self.bounds[k] = bounds_of(vertices);
         let slot = self.polygon_slot[k];
@@ -74,6 +77,8 @@ impl ObstacleSet {
             self.solids.get_or_insert_with(Bvh::new).insert(leaf, slot);
         }
         self.revision = next_revision();
+        let now = self.bounds[k];
+        self.log_change(kind, (was.0.min(now.0), was.1.max(now.1)));
         Ok(())
     }
 

@@ -80,7 +80,16 @@ pub struct ObstacleSet {
     boundaries: Vec<u32>,
     /// Bumped by every change.
     revision: u64,
+    /// The latest changes of solid obstacles: the revision each made, and a box holding
+    /// the outlines before and after it, m (oldest first, at most [`CHANGE_LOG`]).
+    changes: std::collections::VecDeque<(u64, Vec2, Vec2)>,
+    /// The revision before the oldest change in `changes`: what happened up to it is not
+    /// known.
+    changes_floor: u64,
 }
+
+/// How many changes [`ObstacleSet::changed_since`] remembers.
+const CHANGE_LOG: usize = 256;
 
 /// A leaf of the edge index that no edge uses.
 const FREE_LEAF: u32 = u32::MAX;
@@ -216,6 +225,7 @@ impl ObstacleSet {
             self.boundaries.push(id);
         }
         self.revision = next_revision();
+        self.log_change(kind, bounds_of(vertices));
         id
     }
 
@@ -264,6 +274,44 @@ impl ObstacleSet {
     /// not affect any result.
     pub fn revision(&self) -> u64 {
         self.revision
+    }
+
+    /// Where the solid obstacles changed since the set was at `revision`: a box (min, max,
+    /// m) holding every outline added, removed or moved since, before and after the change;
+    /// `((∞, ∞), (−∞, −∞))` (an empty box) if nothing changed. `None` when that is not
+    /// known: `revision` is not one this set has had lately (too many changes ago, or
+    /// another set's), or a boundary changed since (which moves what is outside it
+    /// everywhere). Caches built from the set at `revision` need rebuilding only where
+    /// they meet the box.
+    pub fn changed_since(&self, revision: u64) -> Option<(Vec2, Vec2)> {
+        let known =
+            revision == self.changes_floor || self.changes.iter().any(|&(r, _, _)| r == revision);
+        if !known {
+            return None;
+        }
+        let empty = (Vec2::INFINITY, Vec2::NEG_INFINITY);
+        Some(
+            self.changes
+                .iter()
+                .filter(|&&(r, _, _)| r > revision)
+                .fold(empty, |(lo, hi), &(_, a, b)| (lo.min(a), hi.max(b))),
+        )
+    }
+
+    /// Notes the change just made (at the current revision) of an obstacle of `kind`
+    /// whose outlines before and after lie in `bounds`.
+    fn log_change(&mut self, kind: ObstacleKind, bounds: (Vec2, Vec2)) {
+        if kind == ObstacleKind::Boundary {
+            self.changes.clear();
+            self.changes_floor = self.revision;
+            return;
+        }
+        if self.changes.len() == CHANGE_LOG {
+            if let Some((r, _, _)) = self.changes.pop_front() {
+                self.changes_floor = r;
+            }
+        }
+        self.changes.push_back((self.revision, bounds.0, bounds.1));
     }
 
     /// The containment index's leaf for polygon `id`: its box, if it is a solid with an
