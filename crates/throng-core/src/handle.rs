@@ -2,21 +2,76 @@
 
 use std::fmt;
 
-/// A handle to an agent: an index and a generation.
+/// A handle to an agent: an index and a generation, and the identity of the world that
+/// gave it out.
 ///
 /// When an agent is removed its index may be given to a later agent, but with a new
-/// generation, so the old handle is refused (never aliased to the newcomer).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// generation, so the old handle is refused (never aliased to the newcomer). A world
+/// refuses the handles other worlds gave out (a clone or a restored snapshot of a world is
+/// the same world). Handles compare, hash and print by index and generation alone, so the
+/// same scene built twice gives equal handles; a handle made from raw parts (read back
+/// from a file, say) names no world and is taken by any.
+#[derive(Clone, Copy)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AgentHandle {
     index: u32,
     generation: u32,
+    /// The world that gave it out (0: none in particular).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    world: u32,
+}
+
+impl PartialEq for AgentHandle {
+    fn eq(&self, other: &Self) -> bool {
+        self.into_raw_parts() == other.into_raw_parts()
+    }
+}
+
+impl Eq for AgentHandle {}
+
+impl std::hash::Hash for AgentHandle {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.into_raw_parts().hash(state);
+    }
+}
+
+impl PartialOrd for AgentHandle {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for AgentHandle {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.into_raw_parts().cmp(&other.into_raw_parts())
+    }
+}
+
+impl fmt::Debug for AgentHandle {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("AgentHandle")
+            .field("index", &self.index)
+            .field("generation", &self.generation)
+            .finish()
+    }
+}
+
+/// A world identity no world of this process has had (never 0).
+pub(crate) fn next_world_id() -> u32 {
+    static NEXT: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+        .max(1)
 }
 
 impl AgentHandle {
-    /// Builds a handle from its parts, e.g. after a round trip through a file.
+    /// Builds a handle from its parts, e.g. after a round trip through a file. It names no
+    /// world in particular: any world takes it.
     pub const fn from_raw_parts(index: u32, generation: u32) -> Self {
-        AgentHandle { index, generation }
+        AgentHandle {
+            index,
+            generation,
+            world: 0,
+        }
     }
 
     /// The index and the generation.
@@ -26,10 +81,7 @@ impl AgentHandle {
 
     /// A handle that no world ever gives out.
     pub const fn invalid() -> Self {
-        AgentHandle {
-            index: u32::MAX,
-            generation: 0,
-        }
+        AgentHandle::from_raw_parts(u32::MAX, 0)
     }
 }
 
@@ -45,6 +97,7 @@ pub struct NoSuchAgent(pub AgentHandle);
 
 impl fmt::Display for NoSuchAgent {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // (Removed, or given out by another world.)
         write!(
             f,
             "no such agent: {} (removed, or from another world)",
@@ -69,9 +122,26 @@ struct Slot {
 pub(crate) struct HandleMap {
     slots: Vec<Slot>,
     free: Vec<u32>,
+    /// The identity stamped on the handles given out, and required of those taken (0:
+    /// none; handles of any world are taken).
+    world: u32,
 }
 
 impl HandleMap {
+    /// An empty map for the world `world` (0 for none in particular).
+    pub fn for_world(world: u32) -> Self {
+        HandleMap {
+            world,
+            ..HandleMap::default()
+        }
+    }
+
+    /// The world identity the map stamps and checks.
+    #[cfg(feature = "serde")]
+    pub fn world(&self) -> u32 {
+        self.world
+    }
+
     /// Allocates a handle for an agent stored at `dense`.
     pub fn insert(&mut self, dense: u32) -> AgentHandle {
         if let Some(index) = self.free.pop() {
@@ -80,6 +150,7 @@ impl HandleMap {
             AgentHandle {
                 index,
                 generation: slot.generation,
+                world: self.world,
             }
         } else {
             let index = self.slots.len() as u32;
@@ -90,12 +161,17 @@ impl HandleMap {
             AgentHandle {
                 index,
                 generation: 1,
+                world: self.world,
             }
         }
     }
 
     /// The column position of a live handle.
     pub fn get(&self, handle: AgentHandle) -> Result<usize, NoSuchAgent> {
+        let foreign = handle.world != 0 && self.world != 0 && handle.world != self.world;
+        if foreign {
+            return Err(NoSuchAgent(handle));
+        }
         match self.slots.get(handle.index as usize) {
             Some(slot) if slot.dense != FREE && slot.generation == handle.generation => {
                 Ok(slot.dense as usize)
@@ -143,6 +219,7 @@ impl HandleMap {
         generations: Vec<u32>,
         free: Vec<u32>,
         live: &[AgentHandle],
+        world: u32,
     ) -> Result<HandleMap, String> {
         let mut slots: Vec<Slot> = generations
             .iter()
@@ -179,7 +256,7 @@ impl HandleMap {
         {
             return Err(format!("slot {k} is neither live, free nor retired"));
         }
-        Ok(HandleMap { slots, free })
+        Ok(HandleMap { slots, free, world })
     }
 
     /// The handle of a slot that is live.
@@ -187,6 +264,7 @@ impl HandleMap {
         AgentHandle {
             index,
             generation: self.slots[index as usize].generation,
+            world: self.world,
         }
     }
 }

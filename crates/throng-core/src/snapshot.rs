@@ -51,6 +51,9 @@ struct HandleData {
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct WorldData {
+    /// The world's identity: a restored world is the same world, and takes the handles
+    /// it gave out before it was saved.
+    world: u32,
     params: StepParams,
     defaults: AgentParams,
     agents: Vec<AgentData>,
@@ -100,10 +103,11 @@ impl WorldData {
                 })
             })
             .collect();
-        let (generations, free) = world.handle_parts();
+        let (generations, free, id) = world.handle_parts();
         let (obstacle_generations, obstacle_free) = set.handle_parts();
         let (next_seq, steps, time_base) = world.clock_parts();
         WorldData {
+            world: id,
             params: *world.step_params(),
             defaults: *world.agent_defaults(),
             agents,
@@ -142,17 +146,15 @@ impl WorldData {
             self.obstacle_handles.generations,
             self.obstacle_handles.free,
             &live,
+            0,
         )
         .map_err(|e| format!("obstacle handles: {e}"))?;
         set.restore_handles(handles, &live);
         // Agents in column order, validated as added; then their handles and order.
         let live: Vec<AgentHandle> = self.agents.iter().map(|a| a.handle).collect();
-        let handles = HandleMap::from_parts(
-            self.agent_handles.generations,
-            self.agent_handles.free,
-            &live,
-        )
-        .map_err(|e| format!("agent handles: {e}"))?;
+        let (generations, free) = (self.agent_handles.generations, self.agent_handles.free);
+        let handles = HandleMap::from_parts(generations, free, &live, self.world)
+            .map_err(|e| format!("agent handles: {e}"))?;
         let mut seqs: Vec<u32> = self.agents.iter().map(|a| a.seq).collect();
         seqs.sort_unstable();
         if seqs.windows(2).any(|w| w[0] == w[1]) || seqs.last().is_some_and(|&s| s >= self.next_seq)

@@ -3,7 +3,7 @@
 
 use crate::agents::AgentColumns;
 use crate::grid::Grid;
-use crate::handle::{AgentHandle, HandleMap, NoSuchAgent};
+use crate::handle::{next_world_id, AgentHandle, HandleMap, NoSuchAgent};
 use crate::math::abs_sq;
 use crate::obstacles::{
     ObstacleEditError, ObstacleError, ObstacleHandle, ObstacleKind, ObstacleSet,
@@ -176,7 +176,7 @@ impl World {
             params,
             defaults: AgentParams::default(),
             agents: AgentColumns::default(),
-            handles: HandleMap::default(),
+            handles: HandleMap::for_world(next_world_id()),
             obstacles: ObstacleSet::new(),
             grid: Grid::new(),
             buffers: StepBuffers::default(),
@@ -655,10 +655,11 @@ impl World {
         self.handles.handle_of(self.agents.slot[i])
     }
 
-    /// The agent handles' slot generations and free list.
+    /// The agent handles' slot generations and free list, and the world's identity.
     #[cfg(feature = "serde")]
-    pub(crate) fn handle_parts(&self) -> (Vec<u32>, Vec<u32>) {
-        self.handles.generations_and_free()
+    pub(crate) fn handle_parts(&self) -> (Vec<u32>, Vec<u32>, u32) {
+        let (generations, free) = self.handles.generations_and_free();
+        (generations, free, self.handles.world())
     }
 
     /// The next insertion number, the step count, and the time base (s, step).

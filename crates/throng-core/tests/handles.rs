@@ -260,3 +260,23 @@ fn an_agent_inside_a_solid_or_outside_a_boundary_is_refused() {
     assert!(world.add_agent(Vec2::new(5.0, 5.0)).is_ok());
     assert!(world.add_agent(Vec2::new(3.0, 1.0)).is_ok());
 }
+
+#[test]
+fn a_handle_from_another_world_is_refused_but_a_clone_takes_it() {
+    let mut a = World::default();
+    let mut b = World::default();
+    let ha = a.add_agent(Vec2::ZERO).unwrap();
+    let hb = b.add_agent(Vec2::ZERO).unwrap();
+    // The same slot and generation: equal, yet each world takes only its own.
+    assert_eq!(ha, hb);
+    assert_eq!(b.position(ha), Err(NoSuchAgent(ha)));
+    assert!(!b.contains(ha));
+    assert_eq!(b.remove_agent(ha), Err(NoSuchAgent(ha)));
+    assert!(b.contains(hb) && a.contains(ha));
+    // A clone is the same world.
+    let c = a.clone();
+    assert!(c.contains(ha));
+    // A handle made from raw parts (read back from a file) names no world.
+    let (index, generation) = ha.into_raw_parts();
+    assert!(b.contains(AgentHandle::from_raw_parts(index, generation)));
+}
