@@ -66,7 +66,7 @@ impl FlowFieldConfig {
 }
 
 /// Free and blocked cells over a rectangle, for agents of one radius.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct FlowGrid {
     origin: Vec2,
     cell: f32,
@@ -74,6 +74,27 @@ pub struct FlowGrid {
     height: usize,
     radius: f32,
     blocked: Vec<bool>,
+}
+
+/// A rectangle of cells, inclusive: columns `x.0..=x.1`, rows `y.0..=y.1`.
+#[derive(Clone, Copy, Debug)]
+struct Window {
+    x: (usize, usize),
+    y: (usize, usize),
+}
+
+impl Window {
+    /// The part of the cells `x`, `y` (inclusive ranges) inside the window, if any.
+    #[allow(clippy::type_complexity)]
+    fn clip(
+        &self,
+        x: (usize, usize),
+        y: (usize, usize),
+    ) -> Option<((usize, usize), (usize, usize))> {
+        let x = (x.0.max(self.x.0), x.1.min(self.x.1));
+        let y = (y.0.max(self.y.0), y.1.min(self.y.1));
+        (x.0 <= x.1 && y.0 <= y.1).then_some((x, y))
+    }
 }
 
 /// A distance field to one goal over a [`FlowGrid`], and its descent directions.
@@ -211,19 +232,51 @@ impl FlowGrid {
             radius,
             blocked: vec![false; width * height],
         };
-        grid.mark_near_edges(obstacles);
-        grid.mark_solid_interiors(obstacles);
+        let all = Window {
+            x: (0, grid.width - 1),
+            y: (0, grid.height - 1),
+        };
+        grid.mark_near_edges(obstacles, all);
+        grid.mark_solid_interiors(obstacles, all);
         grid
     }
 
-    /// Blocks cells whose centre is nearer than the radius to an edge.
-    fn mark_near_edges(&mut self, obstacles: &ObstacleSet) {
+    /// Marks again, for `obstacles`, the cells that a change of solid obstacles within the
+    /// box `changed` (m, from [`ObstacleSet::changed_since`](throng_core::ObstacleSet::changed_since))
+    /// can have touched: those within the radius of it. Bit for bit what a fresh grid of
+    /// the same geometry would hold. Returns whether any cell was in reach.
+    pub fn remark(&mut self, obstacles: &ObstacleSet, changed: (Vec2, Vec2)) -> bool {
+        let pad = Vec2::splat(self.radius + self.cell);
+        let (lo, hi) = (changed.0 - pad, changed.1 + pad);
+        let in_reach =
+            lo.cmple(hi).all() && hi.cmpge(self.origin).all() && lo.cmple(self.max()).all();
+        if !in_reach {
+            return false;
+        }
+        let ((x0, y0), (x1, y1)) = (self.cell_floor(lo), self.cell_floor(hi));
+        let window = Window {
+            x: (x0, x1),
+            y: (y0, y1),
+        };
+        for iy in y0..=y1 {
+            self.blocked[iy * self.width + x0..=iy * self.width + x1].fill(false);
+        }
+        self.mark_near_edges(obstacles, window);
+        self.mark_solid_interiors(obstacles, window);
+        true
+    }
+
+    /// Blocks cells of `window` whose centre is nearer than the radius to an edge.
+    fn mark_near_edges(&mut self, obstacles: &ObstacleSet, window: Window) {
         let vertices = obstacles.vertices();
         let r = self.radius;
         for v in vertices {
             let (a, b) = (v.point, vertices[v.next as usize].point);
             let (x0, y0) = self.cell_floor(a.min(b) - Vec2::splat(r));
             let (x1, y1) = self.cell_floor(a.max(b) + Vec2::splat(r));
+            let Some(((x0, x1), (y0, y1))) = window.clip((x0, x1), (y0, y1)) else {
+                continue;
+            };
             for iy in y0..=y1 {
                 for ix in x0..=x1 {
                     if segment_distance_sq(self.center(ix, iy), a, b) < r * r {
@@ -234,9 +287,9 @@ impl FlowGrid {
         }
     }
 
-    /// Blocks cells inside solid obstacles and outside boundaries, row by row (even–odd
-    /// crossings of each row's centre line).
-    fn mark_solid_interiors(&mut self, obstacles: &ObstacleSet) {
+    /// Blocks cells of `window` inside solid obstacles and outside boundaries, row by row
+    /// (even–odd crossings of each row's centre line).
+    fn mark_solid_interiors(&mut self, obstacles: &ObstacleSet, window: Window) {
         let mut crossings: Vec<f32> = Vec::new();
         for index in 0..obstacles.len() {
             let Some((kind, points)) = obstacles.polygon(index) else {
@@ -251,6 +304,9 @@ impl FlowGrid {
             let ((x0, y0), (x1, y1)) = match kind {
                 ObstacleKind::Solid => (self.cell_floor(lo), self.cell_floor(hi)),
                 ObstacleKind::Boundary => ((0, 0), (self.width - 1, self.height - 1)),
+            };
+            let Some(((x0, x1), (y0, y1))) = window.clip((x0, x1), (y0, y1)) else {
+                continue;
             };
             for iy in y0..=y1 {
                 let y = self.center(0, iy).y;

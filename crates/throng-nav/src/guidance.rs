@@ -433,10 +433,14 @@ impl Guidance {
     }
 
     /// Brings the caches up to date if the obstacles changed (added, removed or moved)
-    /// since they were built: each roadmap is rebuilt testing again only the links near the
-    /// change ([`Roadmap::rebuild`], bit for bit a fresh build), and the flow grids and all
-    /// fields are dropped, to be built again when needed. When the change is not known
-    /// (a boundary changed, or too many changes ago), everything is dropped.
+    /// since they were built, rebuilding only what the change touches: each roadmap is
+    /// rebuilt testing again only the links near the change ([`Roadmap::rebuild`]), and its
+    /// fields dropped; a flow grid out of the change's reach keeps its fields, and one in
+    /// reach has its cells near the change marked again ([`FlowGrid::remark`]) and its
+    /// fields dropped. Everything rebuilt is bit for bit a fresh build of the same
+    /// geometry; fields are built
+    /// again when needed. When the change is not known (a boundary changed, or too many
+    /// changes ago), everything is dropped.
     pub fn sync(&mut self, obstacles: &ObstacleSet) {
         let now = obstacles.revision();
         if now == self.seen {
@@ -444,6 +448,7 @@ impl Guidance {
         }
         let changed = obstacles.changed_since(self.seen);
         let roadmaps = std::mem::take(&mut self.roadmaps);
+        let flows = std::mem::take(&mut self.flows);
         self.clear();
         self.seen = now;
         let Some(changed) = changed else {
@@ -455,6 +460,13 @@ impl Guidance {
             let fields = BTreeMap::new();
             let map = Arc::new(map);
             self.roadmaps.insert(class, RoadmapEntry { map, fields });
+        }
+        for (class, mut entry) in flows {
+            if Arc::make_mut(&mut entry.grid).remark(obstacles, changed) {
+                entry.fields.clear();
+            }
+            self.grow(flow_entry_bytes(&entry));
+            self.flows.insert(class, entry);
         }
     }
 

@@ -1,11 +1,12 @@
 //! A roadmap rebuilt after obstacles are added, removed or moved, testing again only the
-//! links near the change, is bit for bit the roadmap built from scratch; and the change
+//! links near the change, is bit for bit the roadmap built from scratch, and so is a flow
+//! grid whose cells near the change are marked again; and the change
 //! log says when it cannot tell what changed.
 
 use proptest::prelude::*;
 use throng_core::glam::Vec2;
 use throng_core::{ObstacleKind, ObstacleSet};
-use throng_nav::Roadmap;
+use throng_nav::{FlowGrid, Roadmap};
 
 fn square(c: Vec2, h: f32) -> [Vec2; 4] {
     [
@@ -68,6 +69,7 @@ proptest! {
             }
         }
         let mut map = Roadmap::build(&set, radius, 0.1);
+        let mut grid = FlowGrid::new(&set, Vec2::splat(-5.0), Vec2::splat(40.0), 0.25, radius);
         for e in edits {
             let seen = set.revision();
             match e {
@@ -93,6 +95,10 @@ proptest! {
             let fresh = Roadmap::build(&set, radius, 0.1);
             same(&rebuilt, &fresh)?;
             map = rebuilt;
+            // The flow grid, marked again near the change, is a fresh one.
+            grid.remark(&set, changed);
+            let fresh = FlowGrid::new(&set, Vec2::splat(-5.0), Vec2::splat(40.0), 0.25, radius);
+            prop_assert!(grid == fresh, "the remarked grid differs");
         }
     }
 }
