@@ -56,9 +56,14 @@
 //!   rebuilds its roadmaps and fields on its next update; agents re-route.
 //! - **Spawning and despawning.** Add agents whenever you like and give each a plan; an
 //!   [`OnArrival::Remove`](nav::OnArrival::Remove) plan leaves the world at its goal.
+//! - **Agents of the game's size.** [`World::add_agent`] uses the world's defaults,
+//!   RVO2's Circle example's (radius 1.5 m, which fits no 2 m door); set your own with
+//!   [`World::set_agent_defaults`] first, as the example does (0.3 m).
 //! - **A player the crowd gives way to.** An agent with [`AgentParams::locked`] never
 //!   yields: it walks its preferred velocity exactly, and everyone else takes all of the
-//!   avoidance.
+//!   avoidance. A [`kinematic`](AgentParams::kinematic) one stays wherever the game puts it
+//!   each frame, with the velocity the game gives it; [`World::set_paused`] stops one where
+//!   it stands (avoided as a static agent, its plan kept) until it is let go.
 //! - **Events, not polling.** [`Navigator::update`](nav::Navigator::update) fills
 //!   [`NavEvents`](nav::NavEvents): goals reached, arrivals, removals, stalls, each with
 //!   its step.
@@ -66,9 +71,9 @@
 //!   agent's path between looks; [`Navigator::prepare`](nav::Navigator::prepare) builds a
 //!   level's guidance before play, and [`Navigator::path`](nav::Navigator::path) gives an
 //!   agent's path for debug drawing.
-//! - **Save and load.** A [`World`] serializes with serde, and so does a
-//!   [`Navigator::snapshot`](nav::Navigator::snapshot); restoring both and going on is
-//!   bitwise the run that never stopped.
+//! - **Save and load** (feature `serde`, on by default). A [`World`] serializes with serde,
+//!   and so does a [`Navigator::snapshot`](nav::Navigator::snapshot); restoring both and
+//!   going on is bitwise the run that never stopped.
 //!
 //! ```
 //! use throng::core::{ObstacleKind, StepParams};
@@ -134,10 +139,11 @@ pub use throng_sim as sim;
 /// features) scenes and simulations.
 pub mod prelude {
     pub use throng_core::glam::Vec2;
+    pub use throng_core::ObstacleHandle;
     pub use throng_core::{
         AgentHandle, AgentMap, AgentParams, ObstacleKind, ObstacleSet, StepParams, World,
     };
-    pub use throng_nav::{AgentPlan, Goal, NavConfig, Navigation, Navigator, OnArrival};
+    pub use throng_nav::{AgentPlan, Goal, NavConfig, NavEvents, Navigation, Navigator, OnArrival};
     #[cfg(feature = "scene")]
     pub use throng_scene::{Scene, SceneError};
     #[cfg(feature = "sim")]

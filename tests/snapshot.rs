@@ -261,7 +261,9 @@ fn an_impossible_navigator_snapshot_is_refused_with_the_reason() {
         let mut v = json.clone();
         edit(&mut v);
         let snapshot: NavigatorSnapshot = serde_json::from_value(v).unwrap();
-        Navigator::restore(snapshot, &world).unwrap_err()
+        Navigator::restore(snapshot, &world)
+            .unwrap_err()
+            .to_string()
     };
     let e = refused(&|v| v["states"][0][1]["current"] = 7.into());
     assert!(e.contains("current goal 7 of 2"), "{e}");

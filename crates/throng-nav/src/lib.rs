@@ -71,5 +71,5 @@ pub use roadmap::{
     WaypointScratch, TO_GOAL,
 };
 #[cfg(feature = "serde")]
-pub use snapshot::NavigatorSnapshot;
+pub use snapshot::{NavigatorSnapshot, RestoreError};
 pub use stall::{StallConfig, StallTracker};

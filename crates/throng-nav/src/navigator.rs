@@ -102,6 +102,10 @@ pub(crate) struct PlanState {
     /// on a worker thread.
     #[cfg_attr(feature = "serde", serde(skip))]
     waiting: bool,
+    /// Whether, in this update, the world holds it (paused or kinematic): it cannot make
+    /// progress of its own, so it is not checked for stalls.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    held: bool,
     /// What this update decided for it.
     #[cfg_attr(feature = "serde", serde(skip))]
     outcome: Outcome,
@@ -144,6 +148,7 @@ impl PlanState {
             query: None,
             radius: 0.0,
             waiting: false,
+            held: false,
             outcome: Outcome::Pending,
         }
     }
@@ -552,7 +557,9 @@ impl Navigator {
                     gone.push(handle);
                 }
                 Arrival::Going => {
-                    let radius = world.agent_params(handle).map_or(0.0, |p| p.radius);
+                    let params = world.agent_params(handle).unwrap_or_default();
+                    let radius = params.radius;
+                    state.held = params.paused || params.kinematic;
                     let (class, class_radius) = config.radius_class(radius);
                     state.radius = radius;
                     state.query = Some(AgentQuery {
@@ -724,9 +731,14 @@ impl PlanState {
         let radius = self.radius;
         let far = straight > config.stall.far_factor * self.plan.goal_radius.max(radius);
         self.followed(config, guidance.epoch(), now, steer, position);
-        let stalled = self
-            .stall
-            .observe(&config.stall, now, remaining, far, speed);
+        if self.held {
+            // Paused or driven by the game: its window starts afresh when it is let go.
+            self.stall.restart();
+        }
+        let stalled = !self.held
+            && self
+                .stall
+                .observe(&config.stall, now, remaining, far, speed);
         let first = stalled && !self.ever_stalled;
         if stalled {
             self.ever_stalled = true;
@@ -1037,6 +1049,30 @@ mod tests {
             assert_eq!(again, first);
             assert_eq!(again_bits, bits);
         }
+    }
+
+    #[test]
+    fn a_paused_agent_is_not_reported_stalled_and_walks_on_when_let_go() {
+        let mut world = small_world();
+        let a = world.add_agent(Vec2::ZERO).unwrap();
+        let mut nav = Navigator::new();
+        nav.set_plan(a, AgentPlan::to_point(Vec2::new(10.0, 0.0), 1.2, 0.3));
+        world.set_paused(a, true).unwrap();
+        let mut events = NavEvents::default();
+        for _ in 0..300 {
+            events.clear();
+            nav.update(&mut world, &mut events);
+            assert!(events.stalled.is_empty(), "step {}", events.step);
+            world.step();
+        }
+        assert_eq!(world.position(a).unwrap(), Vec2::ZERO);
+        world.set_paused(a, false).unwrap();
+        for _ in 0..200 {
+            nav.update(&mut world, &mut events);
+            world.step();
+        }
+        assert!(nav.finished(a));
+        assert_eq!(nav.stalled_count(), 0);
     }
 
     #[test]

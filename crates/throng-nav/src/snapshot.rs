@@ -27,6 +27,24 @@ pub struct NavigatorSnapshot {
     guidance: GuidanceData,
 }
 
+/// Why [`Navigator::restore`] refused a snapshot: the reason, naming the plan or cache.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RestoreError(pub String);
+
+impl std::fmt::Display for RestoreError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "navigator snapshot refused: {}", self.0)
+    }
+}
+
+impl std::error::Error for RestoreError {}
+
+impl From<String> for RestoreError {
+    fn from(reason: String) -> Self {
+        RestoreError(reason)
+    }
+}
+
 impl Navigator {
     /// Everything that decides how this navigator goes on, for serde.
     pub fn snapshot(&self) -> NavigatorSnapshot {
@@ -46,7 +64,7 @@ impl Navigator {
     /// bit those it had. Refused, with the reason, if a plan is impossible (a goal that is
     /// not finite, a current goal past the end, a negative speed or radius) or the guidance
     /// names impossible caches.
-    pub fn restore(snapshot: NavigatorSnapshot, world: &World) -> Result<Navigator, String> {
+    pub fn restore(snapshot: NavigatorSnapshot, world: &World) -> Result<Navigator, RestoreError> {
         let NavigatorSnapshot {
             config,
             states,
