@@ -45,15 +45,15 @@ struct ObstacleData {
 struct HandleData {
     generations: Vec<u32>,
     free: Vec<u32>,
+    /// The identity the handles carry: a restored world (or obstacle set) is the same,
+    /// and takes the handles it gave out before it was saved.
+    world: u32,
 }
 
 /// Everything a world is, in a form serde writes and reads.
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct WorldData {
-    /// The world's identity: a restored world is the same world, and takes the handles
-    /// it gave out before it was saved.
-    world: u32,
     params: StepParams,
     defaults: AgentParams,
     agents: Vec<AgentData>,
@@ -104,18 +104,22 @@ impl WorldData {
             })
             .collect();
         let (generations, free, id) = world.handle_parts();
-        let (obstacle_generations, obstacle_free) = set.handle_parts();
+        let (obstacle_generations, obstacle_free, obstacle_world) = set.handle_parts();
         let (next_seq, steps, time_base) = world.clock_parts();
         WorldData {
-            world: id,
             params: *world.step_params(),
             defaults: *world.agent_defaults(),
             agents,
-            agent_handles: HandleData { generations, free },
+            agent_handles: HandleData {
+                generations,
+                free,
+                world: id,
+            },
             obstacles,
             obstacle_handles: HandleData {
                 generations: obstacle_generations,
                 free: obstacle_free,
+                world: obstacle_world,
             },
             next_seq,
             steps,
@@ -146,14 +150,14 @@ impl WorldData {
             self.obstacle_handles.generations,
             self.obstacle_handles.free,
             &live,
-            0,
+            self.obstacle_handles.world,
         )
         .map_err(|e| format!("obstacle handles: {e}"))?;
         set.restore_handles(handles, &live);
         // Agents in column order, validated as added; then their handles and order.
         let live: Vec<AgentHandle> = self.agents.iter().map(|a| a.handle).collect();
         let (generations, free) = (self.agent_handles.generations, self.agent_handles.free);
-        let handles = HandleMap::from_parts(generations, free, &live, self.world)
+        let handles = HandleMap::from_parts(generations, free, &live, self.agent_handles.world)
             .map_err(|e| format!("agent handles: {e}"))?;
         let mut seqs: Vec<u32> = self.agents.iter().map(|a| a.seq).collect();
         seqs.sort_unstable();

@@ -280,3 +280,25 @@ fn a_handle_from_another_world_is_refused_but_a_clone_takes_it() {
     let (index, generation) = ha.into_raw_parts();
     assert!(b.contains(AgentHandle::from_raw_parts(index, generation)));
 }
+
+#[test]
+fn an_obstacle_handle_from_another_set_is_refused_but_a_clone_takes_it() {
+    use throng_core::{ObstacleKind, ObstacleSet};
+    let square = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(1.0, 0.0),
+        Vec2::new(1.0, 1.0),
+        Vec2::new(0.0, 1.0),
+    ];
+    let mut a = ObstacleSet::new();
+    let mut b = ObstacleSet::new();
+    let ha = a.add(&square, ObstacleKind::Solid).unwrap();
+    let hb = b.add(&square, ObstacleKind::Solid).unwrap();
+    assert_eq!(ha, hb, "the same slot and generation");
+    assert_eq!(b.index_of(ha), None);
+    assert!(b.remove(ha).is_err());
+    assert_eq!(b.index_of(hb), Some(0));
+    let mut c = a.clone();
+    assert_eq!(c.index_of(ha), Some(0));
+    assert!(c.remove(ha).is_ok());
+}

@@ -70,8 +70,8 @@ pub struct ObstacleSet {
     bounds: Vec<(Vec2, Vec2)>,
     /// Per polygon, the slot of its handle, which is also its leaf in the containment index.
     polygon_slot: Vec<u32>,
-    /// Handles to polygon positions.
-    handles: HandleMap,
+    /// Handles to polygon positions, stamped with the set's own identity.
+    handles: SetHandles,
     /// The edges: leaf `l` is the edge leaving vertex `leaf_vertex[l]`.
     bvh: Option<Bvh>,
     /// The solid polygons with three or more vertices, each under its handle's slot.
@@ -90,6 +90,30 @@ pub struct ObstacleSet {
 
 /// How many changes [`ObstacleSet::changed_since`] remembers.
 const CHANGE_LOG: usize = 256;
+
+/// The handle map of one set: a new set has an identity of its own, so that it refuses the
+/// handles of other sets (a clone is the same set).
+#[derive(Clone, Debug)]
+struct SetHandles(HandleMap);
+
+impl Default for SetHandles {
+    fn default() -> Self {
+        SetHandles(HandleMap::for_world(crate::handle::next_world_id()))
+    }
+}
+
+impl std::ops::Deref for SetHandles {
+    type Target = HandleMap;
+    fn deref(&self) -> &HandleMap {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for SetHandles {
+    fn deref_mut(&mut self) -> &mut HandleMap {
+        &mut self.0
+    }
+}
 
 /// A leaf of the edge index that no edge uses.
 const FREE_LEAF: u32 = u32::MAX;
@@ -325,15 +349,16 @@ impl ObstacleSet {
     /// Each slot's generation and the free slots of the obstacles' handles (see
     /// [`HandleMap::generations_and_free`]).
     #[cfg(feature = "serde")]
-    pub(crate) fn handle_parts(&self) -> (Vec<u32>, Vec<u32>) {
-        self.handles.generations_and_free()
+    pub(crate) fn handle_parts(&self) -> (Vec<u32>, Vec<u32>, u32) {
+        let (generations, free) = self.handles.generations_and_free();
+        (generations, free, self.handles.world())
     }
 
     /// Gives the obstacles, in order, the handles of `handles` (whose live handle of
     /// position `i` is obstacle `i`'s), and rebuilds the indexes under them.
     #[cfg(feature = "serde")]
     pub(crate) fn restore_handles(&mut self, handles: HandleMap, live: &[AgentHandle]) {
-        self.handles = handles;
+        self.handles = SetHandles(handles);
         self.polygon_slot = live.iter().map(|h| h.into_raw_parts().0).collect();
         self.rebuild_index();
     }
