@@ -69,7 +69,7 @@ pub use disc_index::DiscIndex;
 pub use glam;
 pub use grid::{AgentNeighbor, Grid, GridEntry, QueryScratch};
 pub use handle::{AgentHandle, NoSuchAgent};
-pub use math::{abs_sq, det, dot, normalize, scale, segment_distance_f64};
+pub use math::{abs_sq, det, dot, normalize, scale, segment_distance_f64, segment_meets_box};
 pub use obstacles::{
     segment_distance_sq, validate_polygon, DiscContact, NearestObstacle, ObstacleEditError,
     ObstacleError, ObstacleHandle, ObstacleKind, ObstacleSet, ObstacleVertex, RayHit, Winding,

@@ -117,6 +117,32 @@ pub fn segment_distance_f64(p: glam::DVec2, a: glam::DVec2, b: glam::DVec2) -> f
     p.distance(a + ab * t)
 }
 
+/// Whether the segment `a–b` (m) meets the box `[lo, hi]` (m): a slab test, for boxes
+/// with `lo ≤ hi`.
+pub fn segment_meets_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for (o, dd, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
+        if dd == 0.0 {
+            if o < l || o > h {
+                return false;
+            }
+        } else {
+            let inv = 1.0 / dd;
+            let (mut ta, mut tb) = ((l - o) * inv, (h - o) * inv);
+            if ta > tb {
+                std::mem::swap(&mut ta, &mut tb);
+            }
+            t0 = t0.max(ta);
+            t1 = t1.min(tb);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -80,6 +80,17 @@ impl Pending {
             .name("throng-guidance".into())
             .spawn(move || job.run(&shared))
             .ok();
+        Self::with_worker(class, key, work, due, obstacles, worker)
+    }
+
+    fn with_worker(
+        class: u32,
+        key: Option<[u32; 5]>,
+        work: Work,
+        due: u64,
+        obstacles: &Arc<ObstacleSet>,
+        worker: Option<JoinHandle<Built>>,
+    ) -> Self {
         Pending {
             class,
             work,
@@ -100,14 +111,7 @@ impl Pending {
         due: u64,
         obstacles: &Arc<ObstacleSet>,
     ) -> Self {
-        Pending {
-            class,
-            work,
-            due,
-            key,
-            obstacles: obstacles.clone(),
-            worker: Arc::new(Mutex::new(None)),
-        }
+        Self::with_worker(class, key, work, due, obstacles, None)
     }
 
     /// The result, waiting for the worker if it is not done. Built here instead if there

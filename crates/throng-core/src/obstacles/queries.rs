@@ -2,35 +2,10 @@
 //! clearance, rays, and discs against obstacles.
 
 use super::{point_in_polygon, segment_distance_sq, ObstacleHandle, ObstacleSet};
-use crate::math::{abs_sq, det, dot};
+use crate::math::{abs_sq, det, dot, segment_meets_box};
 use glam::Vec2;
 use parry2d::bounding_volume::Aabb;
 use parry2d::query::Ray;
-
-/// Whether the segment `a–b` meets the box `[lo, hi]` (slab test).
-fn segment_meets_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0f32, 1.0f32);
-    for (o, dd, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
-        if dd == 0.0 {
-            if o < l || o > h {
-                return false;
-            }
-        } else {
-            let inv = 1.0 / dd;
-            let (mut ta, mut tb) = ((l - o) * inv, (h - o) * inv);
-            if ta > tb {
-                std::mem::swap(&mut ta, &mut tb);
-            }
-            t0 = t0.max(ta);
-            t1 = t1.min(tb);
-            if t0 > t1 {
-                return false;
-            }
-        }
-    }
-    true
-}
 
 /// Whether the edge `p–q` cuts the line of sight `a–b`, as RVO2's `queryVisibility` judges
 /// with radius 0: `a` and `b` lie strictly on opposite sides of the edge's line, and the
